@@ -1,0 +1,2 @@
+name: fast_downward
+params: {}

@@ -1,0 +1,3 @@
+# Skip the simulation stage.
+name: none
+params: {}

@@ -1,0 +1,1 @@
+"""Bundled plugins of tampkit (installed as a package so a wheel carries it)."""

@@ -1,0 +1,74 @@
+"""The ``tampkit`` command: ``tampkit +robot=kuka +scene=tray_d [key=value ...]``.
+
+``tampkit --plugins`` lists the installed plugins and their components.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
+from omegaconf import DictConfig
+
+from tampkit.config import register_schemas
+from tampkit.model import Stage
+from tampkit.plugins import PluginHost, PluginLoadError
+from tampkit.results import ExitCode, RunResult
+from tampkit.runner import RESULT_FILE, execute
+
+_exit_codes: list[ExitCode] = []
+
+
+def exit_code(result: RunResult) -> ExitCode:
+    """The process exit code for a run's result."""
+    if result.reason is not None and result.reason.stage is Stage.SETUP:
+        return ExitCode.BAD_INPUT
+    return ExitCode.for_status(result.status)
+
+
+@hydra.main(version_base=None, config_path="pkg://tampkit_conf", config_name="tampkit")
+def _app(cfg: DictConfig) -> None:
+    hydra_config = HydraConfig.get()
+    output_dir = Path(hydra_config.runtime.output_dir)
+    result = execute(cfg, output_dir)
+    code = exit_code(result)
+    if code is ExitCode.BAD_INPUT and result.reason is not None:
+        print(f"tampkit: error: {result.reason.message}", file=sys.stderr)
+    else:
+        stream = sys.stdout if code is ExitCode.SOLVED else sys.stderr
+        print(f"tampkit: {result.summary()}; result in {output_dir / RESULT_FILE}", file=stream)
+    if hydra_config.mode is not RunMode.MULTIRUN:
+        _exit_codes.append(code)
+
+
+def list_plugins() -> int:
+    """Print every loaded plugin and the components it registers."""
+    try:
+        host = PluginHost.load()
+    except PluginLoadError as error:
+        print(f"tampkit: error: {error}", file=sys.stderr)
+        return ExitCode.BAD_INPUT
+    for plugin in host.plugins():
+        origin = f" ({plugin.distribution})" if plugin.distribution else ""
+        print(f"{plugin.name}{origin}")
+        for spec in plugin.components:
+            print(f"    {spec.kind.value}={spec.name}: {spec.description}")
+        if not plugin.components:
+            print("    (observer hooks only)")
+    return ExitCode.SOLVED
+
+
+def main() -> None:
+    """Console entry point."""
+    if sys.argv[1:2] == ["--plugins"]:
+        sys.exit(list_plugins())
+    register_schemas()
+    try:
+        _app()
+    except SystemExit as stop:
+        # Hydra exits with 1 after printing a config error (unknown option, bad override, ...).
+        sys.exit(ExitCode.BAD_INPUT if stop.code == 1 else stop.code)
+    sys.exit(_exit_codes[-1] if _exit_codes else ExitCode.SOLVED)

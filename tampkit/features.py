@@ -1,0 +1,101 @@
+"""The geometric state vectors of the paper (Section 3, Eqs. 2 and 3).
+
+For a predicate over objects A and B the vector is 17-D::
+
+    [ S_A (3) | S_B (3) | T (3) | R_A (4) | R_B (4) ]
+
+with S the bounding-box sizes, T = p_A - p_B the position of A relative to B
+in the world frame, and R the unit quaternions ``(w, x, y, z)`` with ``w >= 0``
+(q and -q are the same rotation; one sign keeps the densities continuous).
+For a unary predicate the vector is 10-D: ``[ S (3) | P (3) | R (4) ]``.
+
+The vectors depend linearly on the poses, so the derivative of a feature
+with respect to a position is the identity (or its negation for p_B), which
+is all a gradient-based optimiser needs for the chain rule.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from tampkit.model import GeometricState, Pose, WorldObject
+
+FloatArray = npt.NDArray[np.float64]
+
+PAIR_SIZE = 17
+UNARY_SIZE = 10
+
+SIZE_A = slice(0, 3)
+SIZE_B = slice(3, 6)
+TRANSLATION = slice(6, 9)
+ROTATION_A = slice(9, 13)
+ROTATION_B = slice(13, 17)
+
+UNARY_SIZE_SLICE = slice(0, 3)
+UNARY_POSITION = slice(3, 6)
+UNARY_ROTATION = slice(6, 10)
+
+
+def canonical_quaternions(quaternions: FloatArray) -> FloatArray:
+    """Unit quaternions (N, 4) with a non-negative scalar part."""
+    q = np.asarray(quaternions, dtype=np.float64)
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    canonical: FloatArray = np.where(q[..., :1] < 0.0, -q, q)
+    return canonical
+
+
+def pair_features(
+    size_a: FloatArray,
+    position_a: FloatArray,
+    rotation_a: FloatArray,
+    size_b: FloatArray,
+    position_b: FloatArray,
+    rotation_b: FloatArray,
+) -> FloatArray:
+    """17-D vectors for N pairs; every argument has N rows (or broadcasts)."""
+    parts = np.broadcast_arrays(
+        np.atleast_2d(size_a),
+        np.atleast_2d(size_b),
+        np.atleast_2d(position_a) - np.atleast_2d(position_b),
+        canonical_quaternions(np.atleast_2d(rotation_a)),
+        canonical_quaternions(np.atleast_2d(rotation_b)),
+    )
+    features: FloatArray = np.concatenate(parts, axis=1)
+    return features
+
+
+def unary_features(size: FloatArray, position: FloatArray, rotation: FloatArray) -> FloatArray:
+    """10-D vectors for N objects."""
+    parts = np.broadcast_arrays(
+        np.atleast_2d(size), np.atleast_2d(position), canonical_quaternions(np.atleast_2d(rotation))
+    )
+    features: FloatArray = np.concatenate(parts, axis=1)
+    return features
+
+
+def object_pair_features(a: WorldObject, pose_a: Pose, b: WorldObject, pose_b: Pose) -> FloatArray:
+    """The 17-D vector of one ordered pair, shape (17,)."""
+    features = pair_features(
+        np.array(a.size),
+        np.array(pose_a.position),
+        np.array(pose_a.orientation),
+        np.array(b.size),
+        np.array(pose_b.position),
+        np.array(pose_b.orientation),
+    )
+    return features[0]
+
+
+def object_features(obj: WorldObject, pose: Pose) -> FloatArray:
+    """The 10-D vector of one object, shape (10,)."""
+    features = unary_features(np.array(obj.size), np.array(pose.position), np.array(pose.orientation))
+    return features[0]
+
+
+def atom_features(objects: dict[str, WorldObject], state: GeometricState, args: tuple[str, ...]) -> FloatArray:
+    """The feature vector of a predicate applied to ``args`` in ``state``."""
+    if len(args) == 1:
+        return object_features(objects[args[0]], state[args[0]])
+    a, b = args
+    return object_pair_features(objects[a], state[a], objects[b], state[b])

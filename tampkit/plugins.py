@@ -1,0 +1,110 @@
+"""Discovering, loading and calling plugins.
+
+Plugins come from the ``tampkit`` entry-point group, built-in ones included.
+Two environment variables control which load:
+
+* ``TAMPKIT_PLUGINS=name,name``: load only these entry points;
+* ``TAMPKIT_DISABLE_PLUGINS=name,name``: load all but these.
+
+Core code never calls ``pm.hook`` itself: it goes through :class:`PluginHost`.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from dataclasses import dataclass
+from importlib.metadata import entry_points
+from pathlib import Path
+
+import pluggy
+
+from tampkit import hookspecs
+from tampkit.registry import ComponentRegistry, ComponentSpec
+from tampkit.results import BacktrackEvent, RunResult, StageReport
+from tampkit.run_context import RunInfo
+
+ENTRY_POINT_GROUP = "tampkit"
+ONLY_VARIABLE = "TAMPKIT_PLUGINS"
+DISABLE_VARIABLE = "TAMPKIT_DISABLE_PLUGINS"
+
+
+class PluginLoadError(RuntimeError):
+    """A plugin could not be imported or declares a hook tampkit does not have."""
+
+
+@dataclass(frozen=True)
+class PluginInfo:
+    """A loaded plugin: its name, the distribution that ships it, and what it registered."""
+
+    name: str
+    distribution: str | None
+    components: tuple[ComponentSpec, ...]
+
+
+def _names_from(variable: str) -> set[str] | None:
+    value = os.environ.get(variable, "").strip()
+    return {n.strip() for n in value.split(",") if n.strip()} if value else None
+
+
+class PluginHost:
+    """The loaded plugins: the component registry they filled and typed
+    methods that call the observer hooks."""
+
+    def __init__(self, manager: pluggy.PluginManager, distributions: dict[str, str | None]) -> None:
+        self._manager = manager
+        self._distributions = distributions
+        self.registry = ComponentRegistry()
+        for impl in manager.hook.tampkit_register_components.get_hookimpls():
+            impl.function(registry=self.registry.registering_for(impl.plugin_name))
+
+    @classmethod
+    def load(cls, extra_plugins: Iterable[tuple[str, object]] = ()) -> PluginHost:
+        """Load the entry-point plugins allowed by the environment, then ``extra_plugins``
+        (``(name, module or object)`` pairs, used by :mod:`tampkit.testing`)."""
+        manager = pluggy.PluginManager(hookspecs.PROJECT_NAME)
+        manager.add_hookspecs(hookspecs)
+        only, disabled = _names_from(ONLY_VARIABLE), _names_from(DISABLE_VARIABLE) or set()
+        distributions: dict[str, str | None] = {}
+        for entry_point in entry_points(group=ENTRY_POINT_GROUP):
+            if (only is not None and entry_point.name not in only) or entry_point.name in disabled:
+                continue
+            if manager.has_plugin(entry_point.name):
+                continue
+            try:
+                plugin = entry_point.load()
+            except Exception as error:
+                raise PluginLoadError(
+                    f"plugin {entry_point.name!r} ({entry_point.value}) failed to import: {error}; "
+                    f"disable it with {DISABLE_VARIABLE}={entry_point.name}"
+                ) from error
+            manager.register(plugin, name=entry_point.name)
+            distributions[entry_point.name] = entry_point.dist.name if entry_point.dist else None
+        for name, plugin in extra_plugins:
+            manager.register(plugin, name=name)
+            distributions[name] = None
+        try:
+            manager.check_pending()
+        except pluggy.PluginValidationError as error:
+            raise PluginLoadError(f"plugin {error.plugin!r}: {error}") from error
+        return cls(manager, distributions)
+
+    def plugins(self) -> list[PluginInfo]:
+        """Every loaded plugin with the components it registered."""
+        specs = list(self.registry)
+        return [
+            PluginInfo(name, self._distributions.get(name), tuple(s for s in specs if s.plugin == name))
+            for name, _ in sorted(self._manager.list_name_plugin())
+        ]
+
+    def on_run_start(self, run: RunInfo) -> None:
+        self._manager.hook.tampkit_on_run_start(run=run)
+
+    def on_stage_end(self, report: StageReport) -> None:
+        self._manager.hook.tampkit_on_stage_end(report=report)
+
+    def on_backtrack(self, event: BacktrackEvent) -> None:
+        self._manager.hook.tampkit_on_backtrack(event=event)
+
+    def on_run_end(self, result: RunResult, output_dir: Path | None) -> None:
+        self._manager.hook.tampkit_on_run_end(result=result, output_dir=output_dir)

@@ -1,0 +1,24 @@
+"""What observers are told about a run when it starts."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+from tampkit.model import Scene
+from tampkit.robot import RobotSpec
+
+
+@dataclass(frozen=True)
+class RunInfo:
+    """A run about to start: its scene, robot, the component chosen for each
+    kind (by name), the backtracking limits, the seed and where files go."""
+
+    scene: Scene
+    robot: RobotSpec | None
+    components: Mapping[str, str]
+    geometric_backtracks: int
+    symbolic_backtracks: int
+    seed: int
+    output_dir: Path | None

@@ -1,0 +1,114 @@
+"""One run from a composed config: build everything, drive, write ``result.json``."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+
+from tampkit import resources
+from tampkit.assembly import build_component
+from tampkit.components import ComponentContext, ComponentKind
+from tampkit.errors import InputError
+from tampkit.loading import domain_from_config, robot_from_config, scene_from_config
+from tampkit.model import Failure, Stage
+from tampkit.pipeline import Components, Driver, Limits
+from tampkit.plugins import PluginHost, PluginLoadError
+from tampkit.results import RunResult, RunStatus
+
+RESULT_FILE = "result.json"
+
+
+def choices(group: str) -> list[str]:
+    """The bundled options of a config group (``robot``, ``scene``, ...)."""
+    return sorted(p.stem for p in (resources.config_dir() / group).glob("*.yaml"))
+
+
+def _required(cfg: DictConfig, group: str) -> Mapping[str, Any]:
+    node = cfg.get(group)
+    if node is None:
+        raise InputError(f"no {group} selected: add +{group}=NAME (available: {', '.join(choices(group))})")
+    container = OmegaConf.to_container(node, resolve=True)
+    assert isinstance(container, dict)
+    return {str(k): v for k, v in container.items()}
+
+
+def _plain(node: Any) -> Any:
+    return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
+
+
+def build_driver(cfg: DictConfig, host: PluginHost, output_dir: Path | None) -> Driver:
+    """Everything a run needs, from the config; raises :class:`InputError`
+    naming the culprit when something cannot be used."""
+    robot = robot_from_config(_required(cfg, "robot"))
+    scene = scene_from_config(_required(cfg, "scene"))
+    domain = domain_from_config(_plain(cfg.domain))
+    context = ComponentContext(params={}, scene=scene, robot=robot, seed=cfg.seed, output_dir=output_dir)
+    built: dict[ComponentKind, object | None] = {}
+    for kind in ComponentKind:
+        node = cfg[kind.value]
+        built[kind] = build_component(host.registry, kind, node.name, _plain(node.params), context)
+    components = Components(
+        planner=built[ComponentKind.SYMBOLIC_PLANNER],  # type: ignore[arg-type]
+        predicates=built[ComponentKind.PREDICATE_MODEL],  # type: ignore[arg-type]
+        optimiser=built[ComponentKind.GEOMETRY_OPTIMISER],  # type: ignore[arg-type]
+        motion=built[ComponentKind.MOTION_PLANNER],  # type: ignore[arg-type]
+        simulator=built[ComponentKind.SIMULATOR],  # type: ignore[arg-type]
+        names={kind.value: cfg[kind.value].name for kind in ComponentKind},
+    )
+    limits = Limits(cfg.backtrack.geometric, cfg.backtrack.symbolic, cfg.budget.seconds)
+    if min(limits.geometric_backtracks, limits.symbolic_backtracks) < 0 or limits.seconds <= 0:
+        raise InputError("backtrack limits must be >= 0 and budget.seconds > 0")
+    return Driver(
+        scene=scene,
+        robot=robot,
+        domain=domain,
+        components=components,
+        observers=host,
+        limits=limits,
+        seed=cfg.seed,
+        output_dir=output_dir,
+    )
+
+
+def setup_failure(cfg: DictConfig, error: Exception) -> RunResult:
+    """The result of a run that could not start."""
+    scene = cfg.get("scene")
+    robot = cfg.get("robot")
+    return RunResult(
+        status=RunStatus.ERROR,
+        scene=scene.name if scene is not None else "?",
+        robot=robot.name if robot is not None else None,
+        seed=cfg.get("seed", 0),
+        failures=(Failure(Stage.SETUP, "bad_input", str(error)),),
+    )
+
+
+def write_result(result: RunResult, output_dir: Path) -> Path:
+    """Write ``result.json`` into ``output_dir`` and return its path."""
+    output_dir.mkdir(parents=True, exist_ok=True)
+    path = output_dir / RESULT_FILE
+    path.write_text(json.dumps(result.to_dict(), indent=2) + "\n")
+    return path
+
+
+def execute(cfg: DictConfig, output_dir: Path | None, host: PluginHost | None = None) -> RunResult:
+    """Run the config's task and, with an ``output_dir``, write ``result.json``
+    and tell the ``tampkit_on_run_end`` observers. Never raises for bad input:
+    that becomes an ``error`` result whose failure names the culprit."""
+    try:
+        host = host or PluginHost.load()
+        driver = build_driver(cfg, host, output_dir)
+    except (InputError, PluginLoadError) as error:
+        result = setup_failure(cfg, error)
+        if output_dir is not None:
+            write_result(result, output_dir)
+        return result
+    result = driver.run()
+    if output_dir is not None:
+        write_result(result, output_dir)
+    host.on_run_end(result, output_dir)
+    return result
