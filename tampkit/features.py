@@ -84,13 +84,15 @@ def object_pair_features(a: WorldObject, pose_a: Pose, b: WorldObject, pose_b: P
         np.array(pose_b.position),
         np.array(pose_b.orientation),
     )
-    return features[0]
+    row: FloatArray = features[0]
+    return row
 
 
 def object_features(obj: WorldObject, pose: Pose) -> FloatArray:
     """The 10-D vector of one object, shape (10,)."""
     features = unary_features(np.array(obj.size), np.array(pose.position), np.array(pose.orientation))
-    return features[0]
+    row: FloatArray = features[0]
+    return row
 
 
 def atom_features(objects: dict[str, WorldObject], state: GeometricState, args: tuple[str, ...]) -> FloatArray:

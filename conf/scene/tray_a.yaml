@@ -7,37 +7,37 @@ goal: (forall (?c - cup) (not (touching ?c table)))
 objects:
   table:
     type: table
-    size: [1.2, 0.8, 0.72]
-    pose: {position: [0.0, 0.0, 0.0]}
+    size: [1.0, 0.8, 0.72]
+    pose: {position: [0.15, 0.0, 0.0]}
   tray:
     type: tray
     size: [0.40, 0.30, 0.02]
-    pose: {position: [0.10, 0.0, 0.72]}
+    pose: {position: [0.05, 0.0, 0.72]}
   cup1:
     type: cup
     shape: cup
     size: [0.08, 0.08, 0.10]
     movable: true
     properties: [stackable]
-    pose: {position: [-0.15, 0.25, 0.72]}
+    pose: {position: [-0.20, 0.25, 0.72]}
   cup2:
     type: cup
     shape: cup
     size: [0.08, 0.08, 0.10]
     movable: true
     properties: [stackable]
-    pose: {position: [0.00, 0.25, 0.72]}
+    pose: {position: [-0.07, 0.25, 0.72]}
   cup3:
     type: cup
     shape: cup
     size: [0.08, 0.08, 0.10]
     movable: true
     properties: [stackable]
-    pose: {position: [0.15, 0.25, 0.72]}
+    pose: {position: [0.06, 0.25, 0.72]}
   cup4:
     type: cup
     shape: cup
     size: [0.08, 0.08, 0.10]
     movable: true
     properties: [stackable]
-    pose: {position: [0.30, 0.25, 0.72]}
+    pose: {position: [0.19, 0.25, 0.72]}
