@@ -45,6 +45,14 @@ def canonical_quaternions(quaternions: FloatArray) -> FloatArray:
     return canonical
 
 
+def _stack_rows(*parts: FloatArray) -> FloatArray:
+    """Concatenate (N, k) blocks side by side, broadcasting single rows to N."""
+    blocks = [np.atleast_2d(np.asarray(p, dtype=np.float64)) for p in parts]
+    rows = max(b.shape[0] for b in blocks)
+    features: FloatArray = np.concatenate([np.broadcast_to(b, (rows, b.shape[1])) for b in blocks], axis=1)
+    return features
+
+
 def pair_features(
     size_a: FloatArray,
     position_a: FloatArray,
@@ -54,24 +62,18 @@ def pair_features(
     rotation_b: FloatArray,
 ) -> FloatArray:
     """17-D vectors for N pairs; every argument has N rows (or broadcasts)."""
-    parts = np.broadcast_arrays(
-        np.atleast_2d(size_a),
-        np.atleast_2d(size_b),
+    return _stack_rows(
+        size_a,
+        size_b,
         np.atleast_2d(position_a) - np.atleast_2d(position_b),
         canonical_quaternions(np.atleast_2d(rotation_a)),
         canonical_quaternions(np.atleast_2d(rotation_b)),
     )
-    features: FloatArray = np.concatenate(parts, axis=1)
-    return features
 
 
 def unary_features(size: FloatArray, position: FloatArray, rotation: FloatArray) -> FloatArray:
     """10-D vectors for N objects."""
-    parts = np.broadcast_arrays(
-        np.atleast_2d(size), np.atleast_2d(position), canonical_quaternions(np.atleast_2d(rotation))
-    )
-    features: FloatArray = np.concatenate(parts, axis=1)
-    return features
+    return _stack_rows(size, position, canonical_quaternions(np.atleast_2d(rotation)))
 
 
 def object_pair_features(a: WorldObject, pose_a: Pose, b: WorldObject, pose_b: Pose) -> FloatArray:

@@ -169,8 +169,6 @@ class Driver:
         problem = self._initial_problem()
         plans: list[SymbolicPlan] = []
         for symbolic_attempt in range(self.limits.symbolic_backtracks + 1):
-            if symbolic_attempt:
-                self._backtrack(BacktrackKind.SYMBOLIC)
             self._attempt = (symbolic_attempt, 0)
             if deadline.expired:
                 return self._timed_out(Stage.SYMBOLIC)
@@ -178,6 +176,8 @@ class Driver:
             planned = self._stage(Stage.SYMBOLIC, lambda: self.components.planner.plan(request))  # noqa: B023
             if planned.status is not StageStatus.OK or planned.plan is None:
                 return self._failed(planned.status, planned.failure)
+            if symbolic_attempt:
+                self._backtrack(BacktrackKind.SYMBOLIC)
             plans.append(planned.plan)
             self._symbolic_plan, self._geometric_plan = planned.plan, None
             status = self._realise(planned.plan, deadline)

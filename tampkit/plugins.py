@@ -1,16 +1,19 @@
 """Discovering, loading and calling plugins.
 
 Plugins come from the ``tampkit`` entry-point group, built-in ones included.
-Two environment variables control which load:
+Environment variables control which load:
 
 * ``TAMPKIT_PLUGINS=name,name``: load only these entry points;
-* ``TAMPKIT_DISABLE_PLUGINS=name,name``: load all but these.
+* ``TAMPKIT_DISABLE_PLUGINS=name,name``: load all but these;
+* ``TAMPKIT_PLUGIN_MODULES=package.module,...``: also load these importable
+  modules as plugins, without packaging them (handy while writing one).
 
 Core code never calls ``pm.hook`` itself: it goes through :class:`PluginHost`.
 """
 
 from __future__ import annotations
 
+import importlib
 import os
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -27,6 +30,7 @@ from tampkit.run_context import RunInfo
 ENTRY_POINT_GROUP = "tampkit"
 ONLY_VARIABLE = "TAMPKIT_PLUGINS"
 DISABLE_VARIABLE = "TAMPKIT_DISABLE_PLUGINS"
+MODULES_VARIABLE = "TAMPKIT_PLUGIN_MODULES"
 
 
 class PluginLoadError(RuntimeError):
@@ -80,6 +84,15 @@ class PluginHost:
                 ) from error
             manager.register(plugin, name=entry_point.name)
             distributions[entry_point.name] = entry_point.dist.name if entry_point.dist else None
+        for module_name in sorted(_names_from(MODULES_VARIABLE) or ()):
+            try:
+                module = importlib.import_module(module_name)
+            except Exception as error:
+                raise PluginLoadError(
+                    f"{MODULES_VARIABLE}: module {module_name!r} failed to import: {error}"
+                ) from error
+            manager.register(module, name=module_name)
+            distributions[module_name] = None
         for name, plugin in extra_plugins:
             manager.register(plugin, name=name)
             distributions[name] = None

@@ -1,0 +1,171 @@
+"""The Algorithm 1 driver's control flow, with the scripted fakes of fake_plugin."""
+
+from __future__ import annotations
+
+import json
+
+import fake_plugin
+import pytest
+from fake_plugin import CALLS, FAKE_OVERRIDES
+
+from tampkit import hookimpl
+from tampkit import testing
+from tampkit.model import Atom, Stage
+from tampkit.results import RunStatus
+
+
+@pytest.fixture(autouse=True)
+def _clear_calls():
+    for calls in CALLS.values():
+        calls.clear()
+
+
+def run(*overrides: str, tmp_path=None):
+    return testing.run([*FAKE_OVERRIDES, *overrides], plugins={"fake": fake_plugin}, output_dir=tmp_path)
+
+
+def test_solves_first_time_and_writes_result(tmp_path):
+    result = run(tmp_path=tmp_path)
+    assert result.status is RunStatus.SOLVED
+    assert (result.geometric_backtracks, result.symbolic_backtracks) == (0, 0)
+    assert [str(a) for a in result.symbolic_plan.actions][:3] == ["(grasp cup1)", "(move cup1 tray)", "(release cup1)"]
+    document = json.loads((tmp_path / "result.json").read_text())
+    assert set(document) >= {"schema", "status", "plan", "backtracks", "times", "failures"}
+    assert document["status"] == "solved"
+    assert set(document["times"]) >= {"symbolic", "geometry", "motion", "simulation", "total"}
+    steps = document["plan"]["geometric"]["steps"]
+    assert len(steps) == 6
+    assert steps[1]["primitive"] == "move"
+
+
+def test_initial_state_combines_learned_atoms_properties_and_domain_facts():
+    run()
+    initial = CALLS["planner"][0].problem.initial
+    assert Atom("touching", ("cup1", "table")) in initial
+    assert Atom("stackable", ("cup1",)) in initial
+    assert Atom("handempty") in initial
+    assert Atom("above", ("cup1", "tray")) not in initial
+
+
+def test_final_state_places_every_moved_cup_jointly_with_closed_world_literals():
+    run()
+    (request,) = CALLS["optimiser"]
+    assert request.place == ("cup1", "cup2")
+    literals = {str(lit) for lit in request.literals}
+    assert "(above cup1 tray)" in literals
+    assert "(not (touching cup1 table))" in literals
+    assert "(not (touching cup1 cup2))" in literals
+    assert set(request.fixed.poses) == {"table", "tray"}
+
+
+def test_motion_failure_backtracks_geometrically_with_earlier_solutions_to_avoid():
+    result = run("++motion.params.fail_first=2")
+    assert result.status is RunStatus.SOLVED
+    assert result.geometric_backtracks == 2
+    assert [len(r.avoid) for r in CALLS["optimiser"]] == [0, 1, 2]
+    assert [f.reason for f in result.failures] == ["no_path", "no_path"]
+
+
+def test_exhausted_geometric_backtracks_lead_to_a_new_plan_with_feedback():
+    result = run("++motion.params.fail_first=2", "backtrack.geometric=1")
+    assert result.status is RunStatus.SOLVED
+    assert (result.geometric_backtracks, result.symbolic_backtracks) == (1, 1)
+    second = CALLS["planner"][1]
+    assert len(second.previous) == 1
+    assert [f.stage for f in second.feedback] == [Stage.MOTION, Stage.MOTION]
+    assert "(stack cup2 cup1)" in [str(a) for a in result.symbolic_plan.actions]
+
+
+def test_geometry_failure_skips_geometric_backtracking_and_reports_the_state():
+    result = run("++optimiser.params.fail=true")
+    assert result.status is RunStatus.NO_PLAN
+    assert result.geometric_backtracks == 0
+    assert result.symbolic_backtracks == 1
+    geometry = [f for f in result.failures if f.stage is Stage.GEOMETRY]
+    assert geometry[0].details["state"] == 6
+    assert geometry[0].details["objects"] == ["cup1", "cup2"]
+    assert result.reason.reason == "exhausted"
+
+
+def test_symbolic_limit_ends_with_no_plan_naming_the_last_failure():
+    result = run("++motion.params.fail_first=10", "backtrack.geometric=0", "backtrack.symbolic=1")
+    assert result.status is RunStatus.NO_PLAN
+    assert (result.geometric_backtracks, result.symbolic_backtracks) == (0, 1)
+    assert result.reason.stage is Stage.MOTION
+    assert "motion failed (no_path)" in result.summary()
+
+
+def test_simulated_state_that_differs_from_the_plan_forces_a_backtrack():
+    result = run("++simulator.params.fail_first=1")
+    assert result.status is RunStatus.SOLVED
+    assert result.geometric_backtracks == 1
+    mismatch = result.failures[0]
+    assert (mismatch.stage, mismatch.reason) == (Stage.SIMULATION, "state_mismatch")
+    assert mismatch.details["step"] == 2
+    assert "(above cup1 tray)" in mismatch.details["missing"]
+
+
+def test_stage_timeout_ends_the_run_as_timeout():
+    result = run("++motion.params.timeout=true")
+    assert result.status is RunStatus.TIMEOUT
+    assert result.symbolic_plan is not None and result.geometric_plan is not None
+
+
+def test_budget_exhausted_before_a_stage_is_a_timeout(tmp_path):
+    result = run("budget.seconds=0.000001", tmp_path=tmp_path)
+    assert result.status is RunStatus.TIMEOUT
+    assert result.reason.reason == "budget_exhausted"
+    assert json.loads((tmp_path / "result.json").read_text())["status"] == "timeout"
+
+
+def test_a_crashing_component_gives_an_error_result_with_its_traceback(tmp_path):
+    result = run("++motion.params.crash=true", tmp_path=tmp_path)
+    assert result.status is RunStatus.ERROR
+    assert result.reason.stage is Stage.MOTION
+    assert "scripted crash" in result.reason.message
+    assert "Traceback" in result.reason.details["traceback"]
+    assert json.loads((tmp_path / "result.json").read_text())["status"] == "error"
+
+
+def test_disabled_motion_and_simulation_are_skipped():
+    result = run("motion.name=none", "simulator.name=none")
+    assert result.status is RunStatus.SOLVED
+    assert CALLS["motion"] == [] and CALLS["simulator"] == []
+    assert result.times.motion == 0.0
+
+
+def test_observers_hear_every_stage_and_backtrack():
+    events = []
+
+    class Recorder:
+        @hookimpl
+        def tampkit_on_run_start(self, run):
+            events.append(("start", run.scene.name))
+
+        @hookimpl
+        def tampkit_on_stage_end(self, report):
+            events.append((report.stage.value, report.status.value))
+
+        @hookimpl
+        def tampkit_on_backtrack(self, event):
+            events.append(("backtrack", event.kind.value))
+
+        @hookimpl
+        def tampkit_on_run_end(self, result, output_dir):
+            events.append(("end", result.status.value))
+
+    testing.run(
+        [*FAKE_OVERRIDES, "++motion.params.fail_first=1"], plugins={"fake": fake_plugin, "recorder": Recorder()}
+    )
+    assert events == [
+        ("start", "tray_a"),
+        ("classify", "ok"),
+        ("symbolic", "ok"),
+        ("geometry", "ok"),
+        ("motion", "failed"),
+        ("backtrack", "geometric"),
+        ("geometry", "ok"),
+        ("motion", "ok"),
+        ("simulation", "ok"),
+        ("end", "solved"),
+    ]
