@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -77,7 +77,7 @@ class FakePlanner:
 class FakePredicates:
     """above: over the footprint and higher; touching: resting on (gap < 5 mm)."""
 
-    signatures = {
+    signatures: ClassVar[dict[str, PredicateSignature]] = {
         "above": PredicateSignature("above", 2, (("cup",), ("cup", "tray"))),
         "touching": PredicateSignature("touching", 2, (("cup",), ("cup", "tray", "table"))),
     }

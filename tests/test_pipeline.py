@@ -8,8 +8,7 @@ import fake_plugin
 import pytest
 from fake_plugin import CALLS, FAKE_OVERRIDES
 
-from tampkit import hookimpl
-from tampkit import testing
+from tampkit import hookimpl, testing
 from tampkit.model import Atom, Stage
 from tampkit.results import RunStatus
 
