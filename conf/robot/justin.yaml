@@ -2,7 +2,7 @@
 # `arm: auto` lets the motion planner choose the arm per object.
 name: justin
 urdf: justin/justin.urdf
-base: {position: [-0.75, 0.0, 0.0]}
+base: {position: [-0.57, 0.0, 0.0]}
 arm: auto
 arms:
   left:
