@@ -1,0 +1,75 @@
+"""A live progress line on the terminal: the stage running, attempts and backtracks so far.
+
+Shown only when standard error is a terminal; disable it with
+``TAMPKIT_DISABLE_PLUGINS=progress``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from tampkit import hookimpl
+
+if TYPE_CHECKING:
+    from rich.status import Status
+
+    from tampkit.results import BacktrackEvent, RunResult, StageReport
+    from tampkit.run_context import RunInfo
+
+_NEXT_STAGE = {
+    "classify": "planning symbolically",
+    "symbolic": "generating geometry",
+    "geometry": "planning motions",
+    "motion": "simulating",
+}
+
+
+class ProgressDisplay:
+    """Observer that keeps one rich status line up to date during a run."""
+
+    def __init__(self) -> None:
+        self._status: Status | None = None
+        self._backtracks = {"geometric": 0, "symbolic": 0}
+        self._title = ""
+
+    def _show(self, text: str) -> None:
+        if self._status is not None:
+            counts = f"backtracks: {self._backtracks['geometric']} geometric, {self._backtracks['symbolic']} symbolic"
+            self._status.update(f"[bold]{self._title}[/bold]: {text} ({counts})")
+
+    @hookimpl
+    def tampkit_on_run_start(self, run: RunInfo) -> None:
+        from rich.console import Console
+
+        console = Console(stderr=True)
+        self._backtracks = {"geometric": 0, "symbolic": 0}
+        if not console.is_terminal:
+            self._status = None
+            return
+        robot = f" with {run.robot.name}" if run.robot else ""
+        self._title = f"{run.scene.name}{robot}"
+        self._status = console.status(f"[bold]{self._title}[/bold]: classifying the scene")
+        self._status.start()
+
+    @hookimpl
+    def tampkit_on_stage_end(self, report: StageReport) -> None:
+        if report.failure is not None:
+            self._show(f"{report.stage.value} failed ({report.failure.reason}) after {report.seconds:.2f} s")
+        else:
+            self._show(_NEXT_STAGE.get(report.stage.value, "checking the simulated states"))
+
+    @hookimpl
+    def tampkit_on_backtrack(self, event: BacktrackEvent) -> None:
+        self._backtracks[event.kind.value] = event.count
+        self._show(f"backtracking {event.kind.value}ally")
+
+    @hookimpl
+    def tampkit_on_run_end(self, result: RunResult, output_dir: Path | None) -> None:
+        if self._status is not None:
+            self._status.stop()
+            self._status = None
+
+
+progress = ProgressDisplay()
+"""The plugin object the entry point names."""

@@ -1,0 +1,76 @@
+"""Plugin discovery, the environment switches, hook validation and the registry."""
+
+from __future__ import annotations
+
+from importlib.metadata import entry_points
+
+import fake_plugin
+import pytest
+
+from tampkit import hookimpl
+from tampkit.components import ComponentKind
+from tampkit.plugins import PluginHost, PluginLoadError
+from tampkit.registry import ComponentRegistry, UnknownComponentError
+
+BUILT_IN = {ep.name for ep in entry_points(group="tampkit")}
+
+
+def test_built_in_plugins_load_through_entry_points_like_any_other():
+    host = PluginHost.load()
+    loaded = {p.name: p for p in host.plugins()}
+    assert set(loaded) >= BUILT_IN
+    for name in BUILT_IN:
+        assert loaded[name].distribution == "tampkit"
+
+
+def test_only_variable_selects_plugins(monkeypatch):
+    monkeypatch.setenv("TAMPKIT_PLUGINS", "nothing-by-this-name")
+    assert PluginHost.load().plugins() == []
+
+
+def test_disable_variable_blocks_plugins(monkeypatch):
+    if not BUILT_IN:
+        pytest.skip("no built-in plugin installed yet")
+    blocked = sorted(BUILT_IN)[0]
+    monkeypatch.setenv("TAMPKIT_DISABLE_PLUGINS", blocked)
+    assert blocked not in {p.name for p in PluginHost.load().plugins()}
+
+
+def test_modules_variable_loads_an_unpackaged_module(monkeypatch):
+    monkeypatch.setenv("TAMPKIT_PLUGINS", "none")
+    monkeypatch.setenv("TAMPKIT_PLUGIN_MODULES", "fake_plugin")
+    host = PluginHost.load()
+    assert host.registry.names(ComponentKind.SYMBOLIC_PLANNER) == ["fake"]
+    assert host.registry.get(ComponentKind.SIMULATOR, "fake").plugin == "fake_plugin"
+
+
+def test_modules_variable_names_a_module_that_does_not_import(monkeypatch):
+    monkeypatch.setenv("TAMPKIT_PLUGIN_MODULES", "no_such_module_here")
+    with pytest.raises(PluginLoadError, match="no_such_module_here"):
+        PluginHost.load()
+
+
+def test_misspelt_hook_fails_loudly():
+    class Misspelt:
+        @hookimpl
+        def tampkit_register_component(self, registry):  # missing the final "s"
+            pass
+
+    with pytest.raises(PluginLoadError, match="tampkit_register_component"):
+        PluginHost.load(extra_plugins=[("misspelt", Misspelt())])
+
+
+def test_registry_names_the_plugin_of_each_component_and_refuses_duplicates():
+    host = PluginHost.load(extra_plugins=[("fake", fake_plugin)])
+    info = {p.name: p for p in host.plugins()}["fake"]
+    assert {(s.kind, s.name) for s in info.components} >= {(ComponentKind.GEOMETRY_OPTIMISER, "fake")}
+    registry = ComponentRegistry().registering_for("other")
+    registry.add(ComponentKind.SIMULATOR, "x", object)
+    with pytest.raises(ValueError, match="registered twice"):
+        registry.add(ComponentKind.SIMULATOR, "x", object)
+
+
+def test_unknown_component_lists_the_available_ones():
+    host = PluginHost.load(extra_plugins=[("fake", fake_plugin)])
+    with pytest.raises(UnknownComponentError, match=r"available: .*fake"):
+        host.registry.get(ComponentKind.MOTION_PLANNER, "warp-drive")
