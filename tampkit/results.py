@@ -143,6 +143,9 @@ class RunResult:
             )
         why = self.reason
         because = f": {why.stage.value} failed ({why.reason}): {why.message}" if why else ""
+        earlier = [f for f in self.failures[:-1] if f.stage is not Stage.SYMBOLIC]
+        if why is not None and why.stage is Stage.SYMBOLIC and earlier:
+            because += f"; the last plan's {earlier[-1].stage.value} failed ({earlier[-1].reason})"
         return f"{head}: {self.status.value} after {self.times.total:.2f} s ({counts}){because}"
 
 

@@ -145,14 +145,16 @@ class StageParams:
 class FakeMotion:
     def __init__(self, context: ComponentContext) -> None:
         self.params = context.params
+        self.calls = 0
 
     def plan(self, request: MotionRequest) -> MotionResult:
         CALLS["motion"].append(request)
+        self.calls += 1
         if self.params["crash"]:
             raise RuntimeError("scripted crash")
         if self.params["timeout"]:
             return MotionResult(StageStatus.TIMEOUT, failure=Failure(Stage.MOTION, "time_limit", "scripted"))
-        if len(CALLS["motion"]) <= self.params["fail_first"]:
+        if self.calls <= self.params["fail_first"]:
             return MotionResult(StageStatus.FAILED, failure=Failure(Stage.MOTION, "no_path", "scripted", {"step": 1}))
         return MotionResult(StageStatus.OK, plan=request.plan)
 
@@ -160,11 +162,13 @@ class FakeMotion:
 class FakeSimulator:
     def __init__(self, context: ComponentContext) -> None:
         self.params = context.params
+        self.calls = 0
 
     def simulate(self, request: SimulationRequest) -> SimulationResult:
         CALLS["simulator"].append(request)
+        self.calls += 1
         states = tuple(step.state for step in request.plan.steps)
-        if len(CALLS["simulator"]) <= self.params["fail_first"]:
+        if self.calls <= self.params["fail_first"]:
             first = request.plan.steps[1].state
             cup = next(iter(name for name in first.poses if name.startswith("cup")))
             dropped = first.with_poses({cup: replace(first[cup], position=(5.0, 5.0, 0.0))})

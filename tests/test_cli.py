@@ -1,0 +1,123 @@
+"""The ``tampkit`` command as a user runs it: exit codes, messages, result files, sweeps."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from fake_plugin import FAKE_OVERRIDES
+
+TESTS = Path(__file__).parent
+TAMPKIT = [sys.executable, "-c", "from tampkit.cli import main; main()"]
+
+
+def tampkit(*args: str, cwd: Path, fakes: bool = False, timeout: float = 120) -> subprocess.CompletedProcess[str]:
+    env = dict(os.environ)
+    if fakes:
+        env["TAMPKIT_PLUGIN_MODULES"] = "fake_plugin"
+        env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(TESTS), env.get("PYTHONPATH")]))
+        args = (*args, *FAKE_OVERRIDES) if args[:1] == ("-m",) else (*FAKE_OVERRIDES, *args)
+    return subprocess.run([*TAMPKIT, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+
+
+def assert_clean_error(run: subprocess.CompletedProcess[str], code: int, *needles: str) -> None:
+    assert run.returncode == code, run.stdout + run.stderr
+    assert "Traceback" not in run.stderr
+    for needle in needles:
+        assert needle in run.stderr
+
+
+def test_without_robot_lists_the_robots(tmp_path):
+    run = tampkit(cwd=tmp_path)
+    assert_clean_error(run, 2, "no robot selected", "+robot=NAME", "justin", "kuka")
+
+
+def test_without_scene_lists_the_scenes(tmp_path):
+    run = tampkit("+robot=kuka", f"hydra.run.dir={tmp_path / 'out'}", cwd=tmp_path)
+    assert_clean_error(run, 2, "no scene selected", "tray_a")
+    assert json.loads((tmp_path / "out" / "result.json").read_text())["status"] == "error"
+
+
+def test_unknown_robot_lists_the_options(tmp_path):
+    run = tampkit("+robot=r2d2", "+scene=tray_a", cwd=tmp_path)
+    assert_clean_error(run, 2, "r2d2", "kuka", "justin")
+
+
+def test_misspelt_key_names_the_key(tmp_path):
+    run = tampkit("+robot=kuka", "+scene=tray_a", "backtrack.geometrc=1", cwd=tmp_path)
+    assert_clean_error(run, 2, "geometrc")
+
+
+def test_missing_component_is_named_rather_than_pretended(tmp_path):
+    run = tampkit("motion.name=warp_drive", cwd=tmp_path, fakes=True)
+    assert_clean_error(run, 2, "warp_drive", "motion")
+
+
+def test_plugins_listing():
+    run = subprocess.run([*TAMPKIT, "--plugins"], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0
+    assert "progress" in run.stdout
+
+
+def test_solved_run_exits_zero_and_writes_result_json(tmp_path):
+    out = tmp_path / "run"
+    run = tampkit(f"hydra.run.dir={out}", cwd=tmp_path, fakes=True)
+    assert run.returncode == 0, run.stderr
+    assert "solved with 6 actions" in run.stdout
+    result = json.loads((out / "result.json").read_text())
+    assert result["schema"] == 1 and result["status"] == "solved"
+    assert result["backtracks"] == {"geometric": 0, "symbolic": 0}
+
+
+def test_no_plan_and_timeout_have_their_own_exit_codes(tmp_path):
+    no_plan = tampkit("++motion.params.fail_first=99", f"hydra.run.dir={tmp_path / 'a'}", cwd=tmp_path, fakes=True)
+    assert_clean_error(no_plan, 3, "no_plan", "symbolic failed (exhausted)", "motion failed (no_path)")
+    timeout = tampkit("++motion.params.timeout=true", f"hydra.run.dir={tmp_path / 'b'}", cwd=tmp_path, fakes=True)
+    assert_clean_error(timeout, 4, "timeout")
+
+
+def test_multirun_summarises_every_job_even_when_some_crash(tmp_path):
+    sweep = tmp_path / "sweep"
+    run = tampkit(
+        "-m",
+        "backtrack.geometric=0,2",
+        "++motion.params.fail_first=1",
+        "++motion.params.crash=false,true",
+        f"hydra.sweep.dir={sweep}",
+        cwd=tmp_path,
+        fakes=True,
+        timeout=240,
+    )
+    assert run.returncode == 0, run.stderr
+    rows = list(csv.DictReader((sweep / "summary.csv").open()))
+    assert ["backtrack.geometric=0" in r["overrides"] for r in rows] == [True, True, False, False]
+    assert [r["status"] for r in rows] == ["solved", "error", "solved", "error"]
+    assert rows[1]["reason"] == "motion: exception"
+    # without geometric backtracking the first plan's motion failure forces a second plan
+    assert [r["geometric_backtracks"] for r in rows[::2]] == ["0", "1"]
+    assert [r["symbolic_backtracks"] for r in rows[::2]] == ["1", "0"]
+    assert "| job |" in (sweep / "summary.md").read_text()
+
+
+@pytest.mark.slow
+def test_joblib_launcher_runs_jobs_in_processes(tmp_path):
+    sweep = tmp_path / "sweep"
+    run = tampkit(
+        "-m",
+        "hydra/launcher=joblib",
+        "hydra.launcher.n_jobs=2",
+        "seed=1,2",
+        f"hydra.sweep.dir={sweep}",
+        cwd=tmp_path,
+        fakes=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    rows = list(csv.DictReader((sweep / "summary.csv").open()))
+    assert sorted(r["seed"] for r in rows) == ["1", "2"]
+    assert {r["status"] for r in rows} == {"solved"}
