@@ -183,11 +183,11 @@
   <joint name="left_finger_a" type="prismatic">
     <origin xyz="0 0 0.05" rpy="0 0 0"/>
     <parent link="left_gripper_base"/>
-    <child link="left_left_finger_a_link"/>
+    <child link="left_finger_a_link"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="0.045" velocity="0.1" effort="40"/>
   </joint>
-  <link name="left_left_finger_a_link">
+  <link name="left_finger_a_link">
     <visual><origin xyz="0 0.006 0.04" rpy="0 0 0"/><geometry><box size="0.03 0.012 0.08"/></geometry><material name="dark"/></visual>
     <collision><origin xyz="0 0.006 0.04" rpy="0 0 0"/><geometry><box size="0.03 0.012 0.08"/></geometry></collision>
     <inertial><origin xyz="0 0.006 0.04" rpy="0 0 0"/><mass value="0.05"/><inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.0005" iyz="0" izz="0.0005"/></inertial>
@@ -195,11 +195,11 @@
   <joint name="left_finger_b" type="prismatic">
     <origin xyz="0 0 0.05" rpy="0 0 0"/>
     <parent link="left_gripper_base"/>
-    <child link="left_left_finger_b_link"/>
+    <child link="left_finger_b_link"/>
     <axis xyz="0 -1 0"/>
     <limit lower="0" upper="0.045" velocity="0.1" effort="40"/>
   </joint>
-  <link name="left_left_finger_b_link">
+  <link name="left_finger_b_link">
     <visual><origin xyz="0 -0.006 0.04" rpy="0 0 0"/><geometry><box size="0.03 0.012 0.08"/></geometry><material name="dark"/></visual>
     <collision><origin xyz="0 -0.006 0.04" rpy="0 0 0"/><geometry><box size="0.03 0.012 0.08"/></geometry></collision>
     <inertial><origin xyz="0 -0.006 0.04" rpy="0 0 0"/><mass value="0.05"/><inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.0005" iyz="0" izz="0.0005"/></inertial>
@@ -321,11 +321,11 @@
   <joint name="right_finger_a" type="prismatic">
     <origin xyz="0 0 0.05" rpy="0 0 0"/>
     <parent link="right_gripper_base"/>
-    <child link="right_right_finger_a_link"/>
+    <child link="right_finger_a_link"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="0.045" velocity="0.1" effort="40"/>
   </joint>
-  <link name="right_right_finger_a_link">
+  <link name="right_finger_a_link">
     <visual><origin xyz="0 0.006 0.04" rpy="0 0 0"/><geometry><box size="0.03 0.012 0.08"/></geometry><material name="dark"/></visual>
     <collision><origin xyz="0 0.006 0.04" rpy="0 0 0"/><geometry><box size="0.03 0.012 0.08"/></geometry></collision>
     <inertial><origin xyz="0 0.006 0.04" rpy="0 0 0"/><mass value="0.05"/><inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.0005" iyz="0" izz="0.0005"/></inertial>
@@ -333,11 +333,11 @@
   <joint name="right_finger_b" type="prismatic">
     <origin xyz="0 0 0.05" rpy="0 0 0"/>
     <parent link="right_gripper_base"/>
-    <child link="right_right_finger_b_link"/>
+    <child link="right_finger_b_link"/>
     <axis xyz="0 -1 0"/>
     <limit lower="0" upper="0.045" velocity="0.1" effort="40"/>
   </joint>
-  <link name="right_right_finger_b_link">
+  <link name="right_finger_b_link">
     <visual><origin xyz="0 -0.006 0.04" rpy="0 0 0"/><geometry><box size="0.03 0.012 0.08"/></geometry><material name="dark"/></visual>
     <collision><origin xyz="0 -0.006 0.04" rpy="0 0 0"/><geometry><box size="0.03 0.012 0.08"/></geometry></collision>
     <inertial><origin xyz="0 -0.006 0.04" rpy="0 0 0"/><mass value="0.05"/><inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.0005" iyz="0" izz="0.0005"/></inertial>
