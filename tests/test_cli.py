@@ -121,3 +121,22 @@ def test_joblib_launcher_runs_jobs_in_processes(tmp_path):
     rows = list(csv.DictReader((sweep / "summary.csv").open()))
     assert sorted(r["seed"] for r in rows) == ["1", "2"]
     assert {r["status"] for r in rows} == {"solved"}
+
+
+@pytest.mark.slow
+def test_ray_launcher_runs_jobs_on_a_local_ray_instance(tmp_path):
+    sweep = tmp_path / "sweep"
+    run = tampkit(
+        "-m",
+        "hydra/launcher=ray",
+        "+hydra.launcher.ray.init.num_cpus=2",
+        "seed=1,2",
+        f"hydra.sweep.dir={sweep}",
+        cwd=tmp_path,
+        fakes=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    rows = list(csv.DictReader((sweep / "summary.csv").open()))
+    assert sorted(r["seed"] for r in rows) == ["1", "2"]
+    assert {r["status"] for r in rows} == {"solved"}
