@@ -1,0 +1,297 @@
+"""Executing one geometric plan, step by step, in a fresh physics scene.
+
+Per step (``kind`` of its primitive, ``x`` its object):
+
+* ``grasp``: the arm follows the trajectory to ``x``, then the gripper closes
+  on it (and, with ``grasp=attach``, a spring joins ``x`` to the tool).
+* ``move``: the arm carries ``x`` along the trajectory; ``x`` may touch what
+  it stood on and the action's other arguments (where it is put).
+* ``release``: the gripper opens, the arm follows the (retreat) trajectory,
+  and everything settles under physics.
+* ``none``: everything settles.
+
+Without a robot or trajectories the objects are moved alone: a grasped
+object turns kinematic, a move puts it at its planned pose, a release hands
+it back to physics to settle. Throughout, the robot (and the held object)
+may touch only what the step allows; after each step every movable object
+must stand, upright, near its planned pose.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import sapien
+from tampkit_plugins.sapien_sim.arm_control import ArmControl, TrajectoryProfile
+from tampkit_plugins.sapien_sim.checks import pose_problems
+from tampkit_plugins.sapien_sim.contacts import ContactRules, ContactWatch
+from tampkit_plugins.sapien_sim.params import SapienParams
+from tampkit_plugins.sapien_sim.tracks import TrackRecorder
+from tampkit_plugins.sapien_sim.world import World, to_sapien
+
+from tampkit.components import ObjectTrack
+from tampkit.model import Failure, GeometricPlan, GeometricState, GeometricStep, PrimitiveKind, Stage
+from tampkit.robot import ArmSpec
+from tampkit.timing import Deadline
+
+TIMEOUT = "timeout"
+"""The reason of the failure returned when the deadline passes."""
+
+_DEADLINE_EVERY = 64
+_REST_EVERY = 8
+_NO_CONTACTS = ContactRules(None, frozenset())
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """The simulated state after each completed step, the tracks, and the failure that stopped it."""
+
+    states: tuple[GeometricState, ...]
+    tracks: dict[str, ObjectTrack]
+    failure: Failure | None
+
+
+@dataclass
+class _Held:
+    name: str
+    arm: ArmSpec | None
+    in_tool: sapien.Pose | None = None
+
+
+class Execution:
+    """One run of a plan in one world; :meth:`run` may be called once."""
+
+    def __init__(
+        self,
+        world: World,
+        control: ArmControl | None,
+        fixed: GeometricState,
+        params: SapienParams,
+        deadline: Deadline,
+    ) -> None:
+        self.world = world
+        self.control = control
+        self.fixed = fixed
+        self.params = params
+        self.deadline = deadline
+        static = frozenset(name for name in world.names.values() if name not in world.bodies) - {
+            world.names[i] for i in world.robot_ids
+        }
+        self.watch = ContactWatch(world, params.contact_distance, static)
+        self.recorder = TrackRecorder(world, fixed)
+        self.robot_links = frozenset(world.names[i] for i in world.robot_ids)
+        self.time = 0.0
+        self.ticks = 0
+        self.track_every = max(1, round(params.track_interval / params.timestep))
+        self.held: _Held | None = None
+        self.step_index = 0
+        self.action = "start"
+
+    # --- the plan ------------------------------------------------------------------
+
+    def run(self, plan: GeometricPlan) -> Outcome:
+        """Settle the initial scene, then execute every step and check its outcome."""
+        self.recorder.sample(0.0)
+        states: list[GeometricState] = []
+        failure = self._settle(_NO_CONTACTS) or self._check_poses(plan.initial)
+        for index, step in enumerate(plan.steps, start=1):
+            if failure is not None:
+                break
+            self.step_index, self.action = index, str(step.action)
+            failure = self._execute(step)
+            state = self.world.state(self.fixed)
+            if failure is None:
+                failure = self._check_poses(step.state)
+            if failure is None:
+                states.append(state)
+        self.recorder.sample(self.time)
+        return Outcome(tuple(states), self.recorder.tracks(), failure)
+
+    def _execute(self, step: GeometricStep) -> Failure | None:
+        kind = step.primitive.kind
+        if kind is PrimitiveKind.NONE:
+            return self._settle(_NO_CONTACTS)
+        args = step.action.args
+        if not 0 <= step.primitive.object_arg < len(args) or args[step.primitive.object_arg] not in self.world.bodies:
+            return self._fail("bad_step", f"{self.action} does not name a movable object to {kind.value}")
+        name = args[step.primitive.object_arg]
+        if kind is PrimitiveKind.GRASP:
+            return self._grasp(name, step)
+        if self.held is None or self.held.name != name:
+            return self._fail("not_held", f"{self.action} needs {name} in the gripper, but it is not held")
+        if kind is PrimitiveKind.MOVE:
+            return self._move(name, step)
+        return self._release(name, step)
+
+    def _grasp(self, name: str, step: GeometricStep) -> Failure | None:
+        if self.held is not None:
+            return self._fail("hand_full", f"{self.action}: the gripper already holds {self.held.name}")
+        if self.control is None or step.trajectory is None:
+            self.world.bodies[name].kinematic = True
+            self.held = _Held(name, None)
+            return None
+        profile = TrajectoryProfile(step.trajectory)
+        arm = self.control.arm_for(profile.names)
+        if arm is None:
+            return self._fail(
+                "bad_trajectory", f"the trajectory of {self.action} moves no whole arm", joints=list(profile.names)
+            )
+        rules = self._robot_may_touch(name)
+        failure = self._follow(profile, rules)
+        if failure is not None:
+            return failure
+        self.control.set_gripper(arm, closed=True)
+        failure = self._advance(self.params.gripper_seconds, rules)
+        if failure is not None:
+            return failure
+        body = self.world.bodies[name]
+        if self.params.grasp == "attach":
+            in_tool = self.control.attach(arm, body)
+        else:
+            in_tool = self.control.tool_pose(arm).inv() * body.entity_pose
+        self.held = _Held(name, arm, in_tool)
+        return None
+
+    def _move(self, name: str, step: GeometricStep) -> Failure | None:
+        assert self.held is not None
+        planned = step.state.get(name, None)
+        if self.control is None or step.trajectory is None or self.held.arm is None:
+            if planned is not None:
+                self.world.bodies[name].entity_pose = to_sapien(planned)
+            return self._advance(self.params.timestep, _NO_CONTACTS)
+        supports = self.watch.touching(name) - self.robot_links
+        destinations = set(step.action.args) - {name}
+        allowed = self._robot_may_touch(name).allowed | {frozenset((name, other)) for other in supports | destinations}
+        failure = self._follow(TrajectoryProfile(step.trajectory), ContactRules(name, frozenset(allowed)))
+        if failure is not None:
+            return failure
+        in_tool = self.control.tool_pose(self.held.arm).inv() * self.world.bodies[name].entity_pose
+        assert self.held.in_tool is not None
+        slip = float(np.linalg.norm(np.subtract(in_tool.p, self.held.in_tool.p)))
+        if slip > self.params.position_tolerance:
+            return self._fail(
+                "grasp_slipped",
+                f"{name} slipped {slip:.3f} m in the gripper during {self.action}",
+                object=name,
+                slip=slip,
+            )
+        return None
+
+    def _release(self, name: str, step: GeometricStep) -> Failure | None:
+        assert self.held is not None
+        arm, self.held = self.held.arm, None
+        body = self.world.bodies[name]
+        if self.control is None or arm is None or step.trajectory is None:
+            body.kinematic = False
+            return self._settle(_NO_CONTACTS)
+        self.control.detach()
+        self.control.set_gripper(arm, closed=False)
+        rules = self._robot_may_touch(name)
+        return (
+            self._advance(self.params.gripper_seconds, rules)
+            or self._follow(TrajectoryProfile(step.trajectory), rules)
+            or self._settle(rules)
+        )
+
+    # --- physics ---------------------------------------------------------------------
+
+    def _robot_may_touch(self, name: str) -> ContactRules:
+        return ContactRules(None, frozenset(frozenset((link, name)) for link in self.robot_links))
+
+    def _follow(self, profile: TrajectoryProfile, rules: ContactRules) -> Failure | None:
+        """Drive the arm along the trajectory, then hold its end for a moment."""
+        control = self.control
+        assert control is not None
+        unknown = control.unknown_joints(profile.names)
+        if unknown:
+            return self._fail("bad_trajectory", f"the trajectory of {self.action} names unknown joints", joints=unknown)
+        gap = float(np.max(np.abs(control.positions(profile.names) - profile.start)))
+        if gap > self.params.joint_tolerance:
+            return self._fail(
+                "trajectory_gap",
+                f"the trajectory of {self.action} starts {gap:.3f} away from where the arm is",
+                gap=gap,
+            )
+        start = self.time
+        failure = self._advance(
+            profile.duration + self.params.hold_seconds, rules, lambda: control.drive(profile.at(self.time - start))
+        )
+        if failure is not None:
+            return failure
+        errors = np.abs(control.positions(profile.names) - profile.end)
+        worst = int(np.argmax(errors))
+        if errors[worst] > self.params.joint_tolerance:
+            return self._fail(
+                "tracking_error",
+                f"joint {profile.names[worst]} ended {errors[worst]:.3f} short of its target in {self.action}",
+                joint=profile.names[worst],
+                error=float(errors[worst]),
+            )
+        return None
+
+    def _settle(self, rules: ContactRules) -> Failure | None:
+        """Let physics run until every object is at rest (within the settle bounds)."""
+        start = self.time
+        return self._advance(
+            self.params.settle_max_seconds,
+            rules,
+            until=lambda: self.time - start >= self.params.settle_min_seconds and self._at_rest(),
+        )
+
+    def _at_rest(self) -> bool:
+        limit = self.params.rest_speed
+        return all(
+            body.kinematic or float(np.linalg.norm(body.linear_velocity)) < limit for body in self.world.bodies.values()
+        )
+
+    def _advance(
+        self,
+        seconds: float,
+        rules: ContactRules,
+        before_step: Callable[[], None] | None = None,
+        until: Callable[[], bool] | None = None,
+    ) -> Failure | None:
+        """Step the physics for ``seconds`` (or until ``until`` holds), watching contacts."""
+        steps = max(1, round(seconds / self.params.timestep))
+        for count in range(steps):
+            if before_step is not None:
+                before_step()
+            self.world.step()
+            self.ticks += 1
+            self.time += self.params.timestep
+            if self.ticks % self.track_every == 0:
+                self.recorder.sample(self.time)
+            contact = self.watch.unplanned(rules)
+            if contact is not None:
+                return self._fail(
+                    "unplanned_contact",
+                    f"{contact.first} touched {contact.second} during {self.action}",
+                    bodies=[contact.first, contact.second],
+                    depth=contact.depth,
+                )
+            if self.ticks % _DEADLINE_EVERY == 0 and self.deadline.expired:
+                return self._fail(TIMEOUT, f"the deadline passed while simulating {self.action}")
+            if until is not None and count % _REST_EVERY == 0 and until():
+                return None
+        return None
+
+    # --- outcome ---------------------------------------------------------------------
+
+    def _check_poses(self, planned: GeometricState) -> Failure | None:
+        problems = pose_problems(self.world.state(self.fixed), planned, tuple(self.world.bodies), self.params)
+        if not problems:
+            return None
+        first = problems[0]
+        return self._fail(first.reason, f"after {self.action}: {first.message}", **first.details)
+
+    def _fail(self, reason: str, message: str, **details: Any) -> Failure:
+        where = f"step {self.step_index}" if self.step_index else "the initial scene"
+        return Failure(
+            Stage.SIMULATION,
+            reason,
+            f"{where}: {message}",
+            {"step": self.step_index, "action": self.action, "time": round(self.time, 4), **details},
+        )

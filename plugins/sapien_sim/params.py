@@ -1,0 +1,61 @@
+"""The parameters of the SAPIEN simulator (the keys of ``simulator.params``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass
+class SapienParams:
+    """How the plan is simulated and how strictly its outcome is judged.
+
+    Physics: ``timestep`` is one PhysX step; ``solver_position_iterations``
+    and ``solver_velocity_iterations`` set the contact solver's effort per
+    step; ``friction`` is the static and dynamic friction of every surface.
+
+    Robot: arm joints follow the trajectories through PD drives
+    (``arm_stiffness``, ``arm_damping``) with gravity compensated; gripper
+    joints close with at most ``gripper_force`` newtons over
+    ``gripper_seconds``. ``grasp`` is ``friction`` (the fingers' friction
+    alone holds the cup) or ``attach`` (after the fingers close, a stiff
+    6-D spring joins the cup to the tool until the gripper opens).
+
+    Cups: an open cup is a bottom plate and ``cup_walls`` tapered wall slabs
+    ``cup_wall`` thick; the taper is chosen so an identical cup nests with
+    its bottom ``nest_offset`` above the lower cup's bottom.
+
+    Checks after each step: a planned pose is missed when an object ends
+    farther than ``position_tolerance`` from it; an object has tipped over
+    when its up axis leans more than ``max_tilt`` radians from the planned
+    one, and fell when it ends more than ``fall_drop`` below its planned
+    height. Contacts count when the bodies are closer than
+    ``contact_distance`` and push on each other. Releases and the start
+    settle for ``settle_min_seconds`` to ``settle_max_seconds``, until every
+    object is slower than ``rest_speed`` (m/s). Tracks sample every
+    ``track_interval`` seconds; ``hold_seconds`` lets the arm converge at the
+    end of each trajectory, and the arm's final joints must be within
+    ``joint_tolerance`` radians (or metres) of the trajectory's end.
+    """
+
+    timestep: float = 1.0 / 240.0
+    solver_position_iterations: int = 16
+    solver_velocity_iterations: int = 2
+    friction: float = 0.8
+    arm_stiffness: float = 1.0e5
+    arm_damping: float = 2.0e3
+    gripper_force: float = 40.0
+    gripper_seconds: float = 0.4
+    grasp: str = "attach"
+    cup_walls: int = 16
+    cup_wall: float = 0.004
+    nest_offset: float = 0.03
+    position_tolerance: float = 0.03
+    max_tilt: float = 0.35
+    fall_drop: float = 0.03
+    contact_distance: float = 0.001
+    settle_min_seconds: float = 0.5
+    settle_max_seconds: float = 2.0
+    rest_speed: float = 0.005
+    track_interval: float = 0.02
+    hold_seconds: float = 0.15
+    joint_tolerance: float = 0.05

@@ -1,0 +1,94 @@
+"""The ``sapien`` simulator component: builds a fresh physics scene for each
+plan and executes it (see :mod:`tampkit_plugins.sapien_sim.execution`)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+from tampkit_plugins.sapien_sim.arm_control import ArmControl, check_robot
+from tampkit_plugins.sapien_sim.execution import TIMEOUT, Execution
+from tampkit_plugins.sapien_sim.params import SapienParams
+from tampkit_plugins.sapien_sim.world import build_world
+
+from tampkit.components import ComponentContext, SimulationRequest, SimulationResult, StageStatus
+from tampkit.errors import InputError
+from tampkit.model import Failure, GeometricPlan, PrimitiveKind, Scene, Stage
+from tampkit.robot import RobotSpec
+
+GRASP_MODES = ("friction", "attach")
+
+
+def checked_params(values: dict[str, object]) -> SapienParams:
+    """The parameters, with every value checked; raises :class:`InputError` naming the key."""
+    params = SapienParams(**values)  # type: ignore[arg-type]
+    if params.grasp not in GRASP_MODES:
+        raise InputError(f"simulator.params.grasp={params.grasp!r}: choose one of {', '.join(GRASP_MODES)}")
+    if params.cup_walls < 6:
+        raise InputError(f"simulator.params.cup_walls={params.cup_walls}: a cup needs at least 6 walls")
+    for field in dataclasses.fields(SapienParams):
+        value = getattr(params, field.name)
+        if field.name != "grasp" and value <= 0:
+            raise InputError(f"simulator.params.{field.name}={value}: must be positive")
+    return params
+
+
+class SapienSimulator:
+    """Executes geometric plans in SAPIEN physics (CPU only) and checks each step."""
+
+    def __init__(self, scene: Scene, robot: RobotSpec | None, params: SapienParams) -> None:
+        self.scene = scene
+        self.robot = robot
+        self.params = params
+        if robot is not None:
+            world = build_world(scene, robot, params)
+            assert world.robot is not None
+            check_robot(world.robot, robot)
+
+    def simulate(self, request: SimulationRequest) -> SimulationResult:
+        """Execute ``request.plan``; the result holds one simulated state per step."""
+        plan = request.plan
+        use_robot = self._uses_robot(plan)
+        if isinstance(use_robot, Failure):
+            return SimulationResult(StageStatus.FAILED, failure=use_robot)
+        robot = self.robot if use_robot else None
+        world = build_world(self.scene, robot, self.params)
+        control = None
+        if robot is not None and world.robot is not None:
+            control = ArmControl(world.robot, robot, self.params)
+            control.reset(self._start_positions(plan))
+        outcome = Execution(world, control, plan.initial, self.params, request.deadline).run(plan)
+        if outcome.failure is None:
+            return SimulationResult(StageStatus.OK, states=outcome.states, tracks=outcome.tracks)
+        status = StageStatus.TIMEOUT if outcome.failure.reason == TIMEOUT else StageStatus.FAILED
+        return SimulationResult(status, states=outcome.states, tracks=outcome.tracks, failure=outcome.failure)
+
+    def _uses_robot(self, plan: GeometricPlan) -> bool | Failure:
+        """Whether the plan drives the robot: it does when every motion step has a
+        trajectory, and moves the objects alone when none has."""
+        motion = [i for i, s in enumerate(plan.steps, start=1) if s.primitive.kind is not PrimitiveKind.NONE]
+        missing = [i for i in motion if plan.steps[i - 1].trajectory is None]
+        if not missing:
+            return self.robot is not None and bool(motion)
+        if len(missing) == len(motion):
+            return False
+        return Failure(
+            Stage.SIMULATION,
+            "incomplete_motion",
+            f"steps {missing} of the plan have no trajectory while others have one",
+            {"steps": missing},
+        )
+
+    @staticmethod
+    def _start_positions(plan: GeometricPlan) -> dict[str, float]:
+        """Where the first trajectory of each joint starts."""
+        positions: dict[str, float] = {}
+        for step in plan.steps:
+            if step.trajectory is not None:
+                for name, value in zip(step.trajectory.joint_names, step.trajectory.waypoints[0], strict=True):
+                    positions.setdefault(name, float(value))
+        return positions
+
+
+def make_simulator(context: ComponentContext) -> SapienSimulator:
+    """The factory registered as simulator ``sapien``."""
+    return SapienSimulator(context.scene, context.robot, checked_params(dict(context.params)))

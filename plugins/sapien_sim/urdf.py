@@ -1,0 +1,53 @@
+"""Loading a robot's URDF into a physics-only SAPIEN scene.
+
+SAPIEN's loader needs a render device for ``<visual>`` elements, so they are
+stripped first; mesh paths are made absolute so the stripped copy can live
+in a temporary directory.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from tampkit.errors import InputError
+
+
+def stripped_urdf(path: Path) -> str:
+    """The URDF at ``path`` without ``<visual>`` elements and with absolute mesh paths.
+
+    Raises :class:`InputError` naming the file when it does not parse.
+    """
+    try:
+        tree = ET.parse(path)
+    except (OSError, ET.ParseError) as error:
+        raise InputError(f"robot URDF {path}: {error}") from error
+    root = tree.getroot()
+    for link in root.iter("link"):
+        for visual in link.findall("visual"):
+            link.remove(visual)
+    for mesh in root.iter("mesh"):
+        filename = mesh.get("filename", "")
+        if filename.startswith("package://"):
+            raise InputError(f"robot URDF {path}: mesh {filename!r} uses package://; give a path relative to the URDF")
+        mesh_path = Path(filename.removeprefix("file://"))
+        if not mesh_path.is_absolute():
+            mesh_path = path.parent / mesh_path
+        if not mesh_path.exists():
+            raise InputError(f"robot URDF {path}: mesh file {filename!r} not found")
+        mesh.set("filename", str(mesh_path.resolve()))
+    return ET.tostring(root, encoding="unicode")
+
+
+def load_articulation(scene: object, path: Path, *, fix_root: bool = True) -> object:
+    """Load the URDF at ``path`` into ``scene`` (a ``sapien.Scene``) without its visuals."""
+    with tempfile.TemporaryDirectory(prefix="tampkit-urdf-") as folder:
+        copy = Path(folder) / path.name
+        copy.write_text(stripped_urdf(path))
+        loader = scene.create_urdf_loader()  # type: ignore[attr-defined]
+        loader.fix_root_link = fix_root
+        articulation = loader.load(str(copy))
+    if articulation is None:
+        raise InputError(f"robot URDF {path}: SAPIEN could not build an articulation from it")
+    return articulation

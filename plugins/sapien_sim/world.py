@@ -1,0 +1,139 @@
+"""The PhysX scene of one simulation: the scene's objects as rigid bodies and
+the robot as an articulation, without any render system."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import sapien
+import sapien.physx as physx
+from tampkit_plugins.sapien_sim.geometry import BoxPart, CylinderPart, Part, object_parts
+from tampkit_plugins.sapien_sim.params import SapienParams
+from tampkit_plugins.sapien_sim.urdf import load_articulation
+
+from tampkit.model import GeometricState, Pose, Scene
+from tampkit.robot import RobotSpec
+
+GROUND = "ground"
+"""The name under which the floor appears in contacts."""
+
+# SAPIEN's cylinders lie along x; this turns them upright.
+_X_TO_Z = sapien.Pose(q=[math.cos(math.pi / 4), 0.0, -math.sin(math.pi / 4), 0.0])
+
+# Thin-walled plastic.
+_CUP_DENSITY = 1000.0
+_SOLID_DENSITY = 500.0
+
+
+def to_sapien(pose: Pose) -> sapien.Pose:
+    """A SAPIEN pose from a tampkit pose (both ``(w, x, y, z)``)."""
+    return sapien.Pose(list(pose.position), list(pose.orientation))
+
+
+def from_sapien(pose: sapien.Pose) -> Pose:
+    """A tampkit pose from a SAPIEN pose."""
+    return Pose(tuple(float(v) for v in pose.p), tuple(float(v) for v in pose.q))
+
+
+@dataclass
+class World:
+    """A built physics scene: the SAPIEN scene, the dynamic bodies by object
+    name, the robot (``None`` without one) and the name of every body by its
+    entity's id, for naming contacts."""
+
+    scene: sapien.Scene
+    bodies: dict[str, physx.PhysxRigidDynamicComponent]
+    robot: physx.PhysxArticulation | None
+    names: dict[int, str]
+    robot_ids: frozenset[int]
+    mounted_ids: frozenset[int]
+    """Robot links rigidly fixed to the world (the root and what is welded to it)."""
+
+    def step(self) -> None:
+        """Advance the physics by one time step."""
+        self.scene.step()
+
+    def state(self, static: GeometricState) -> GeometricState:
+        """The current poses of the dynamic bodies over the given poses of the others."""
+        return static.with_poses({name: from_sapien(body.entity_pose) for name, body in self.bodies.items()})
+
+
+def _configure_physx(params: SapienParams) -> None:
+    # SAPIEN reads these process-wide defaults when a system or body is created.
+    physx.set_scene_config(gravity=[0.0, 0.0, -9.81], enable_pcm=True, enable_tgs=True)
+    physx.set_body_config(
+        solver_position_iterations=params.solver_position_iterations,
+        solver_velocity_iterations=params.solver_velocity_iterations,
+    )
+    physx.set_shape_config(contact_offset=0.005, rest_offset=0.0)
+
+
+def _add_parts(
+    builder: sapien.ActorBuilder, parts: tuple[Part, ...], material: physx.PhysxMaterial, density: float
+) -> None:
+    for part in parts:
+        if isinstance(part, BoxPart):
+            builder.add_box_collision(
+                pose=sapien.Pose(list(part.centre), list(part.orientation)),
+                half_size=list(part.half_size),
+                material=material,
+                density=density,
+            )
+        elif isinstance(part, CylinderPart):
+            builder.add_cylinder_collision(
+                pose=sapien.Pose(list(part.centre)) * _X_TO_Z,
+                radius=part.radius,
+                half_length=part.half_height,
+                material=material,
+                density=density,
+            )
+
+
+def _robot_mounted_links(robot: physx.PhysxArticulation) -> list[physx.PhysxArticulationLinkComponent]:
+    """The root link and every link joined to it by fixed joints only."""
+    mounted = [robot.root]
+    for link in robot.links:
+        joint = link.joint
+        parent = joint.parent_link
+        if (
+            parent is not None
+            and joint.type == "fixed"
+            and any(parent is m or parent.entity.per_scene_id == m.entity.per_scene_id for m in mounted)
+        ):
+            mounted.append(link)
+    return mounted
+
+
+def build_world(scene_spec: Scene, robot_spec: RobotSpec | None, params: SapienParams) -> World:
+    """Build the scene at its initial poses: fixed objects as static bodies,
+    movable ones as dynamic bodies, the robot with its root fixed at its base
+    pose, every robot link's gravity compensated."""
+    _configure_physx(params)
+    scene = sapien.Scene([physx.PhysxCpuSystem()])
+    scene.set_timestep(params.timestep)
+    material = scene.create_physical_material(params.friction, params.friction, 0.0)
+    ground = scene.add_ground(0.0, render=False, material=material)
+    names = {ground.per_scene_id: GROUND}
+    bodies: dict[str, physx.PhysxRigidDynamicComponent] = {}
+    for obj in scene_spec.objects:
+        parts = object_parts(obj, walls=params.cup_walls, wall=params.cup_wall, nest_offset=params.nest_offset)
+        builder = scene.create_actor_builder()
+        _add_parts(builder, parts, material, _CUP_DENSITY if obj.movable and obj.shape == "cup" else _SOLID_DENSITY)
+        builder.set_initial_pose(to_sapien(scene_spec.initial[obj.name]))
+        entity = builder.build(name=obj.name) if obj.movable else builder.build_static(name=obj.name)
+        names[entity.per_scene_id] = obj.name
+        if obj.movable:
+            bodies[obj.name] = entity.find_component_by_type(physx.PhysxRigidDynamicComponent)
+    robot = None
+    robot_ids: frozenset[int] = frozenset()
+    mounted_ids: frozenset[int] = frozenset()
+    if robot_spec is not None:
+        robot = load_articulation(scene, robot_spec.urdf)
+        robot.set_root_pose(to_sapien(robot_spec.base))
+        for link in robot.links:
+            link.disable_gravity = True
+            names[link.entity.per_scene_id] = f"{robot_spec.name}/{link.name}"
+        robot_ids = frozenset(link.entity.per_scene_id for link in robot.links)
+        mounted_ids = frozenset(link.entity.per_scene_id for link in _robot_mounted_links(robot))
+    return World(scene, bodies, robot, names, robot_ids, mounted_ids)
