@@ -157,7 +157,7 @@ class Execution:
 
     def _move(self, name: str, step: GeometricStep) -> Failure | None:
         assert self.held is not None
-        planned = step.state.get(name, None)
+        planned = step.state.poses.get(name)
         if self.control is None or step.trajectory is None or self.held.arm is None:
             if planned is not None:
                 self.world.bodies[name].entity_pose = to_sapien(planned)
