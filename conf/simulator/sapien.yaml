@@ -1,2 +1,8 @@
+# SAPIEN physics on the CPU (plugin tampkit_plugins.sapien_sim): executes every step of the
+# geometric plan and fails it on unplanned contact, a cup that tips or falls, or a pose off the plan.
+# Every parameter has a default (see SapienParams in plugins/sapien_sim/params.py); override any:
+#   tampkit +robot=kuka +scene=tray_a simulator.params.grasp=attach simulator.params.timestep=0.002
+# Main keys: timestep, solver_position_iterations, friction, grasp (friction | attach),
+# nest_offset, position_tolerance, max_tilt, fall_drop, settle_max_seconds, track_interval.
 name: sapien
 params: {}
