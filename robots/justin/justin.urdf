@@ -1,5 +1,6 @@
 <?xml version="1.0"?>
-<!-- DLR Justin (simplified): a mobile base, a 4-joint torso (torso4 coupled to torso3), a fixed
+<!-- DLR Justin (simplified): a mobile base, a 4-joint torso (torso4 coupled to torso3; at rest the
+     body leans 0.3 rad towards the table), a fixed
      head and two 7-DOF LWR-style arms (upper arm 0.40 m, forearm 0.39 m, flange 0.10 m past
      joint 7) with parallel two-finger hands; written by hand from the public figures.
      Collision geometry: primitives. -->
@@ -26,7 +27,7 @@
     <inertial><origin xyz="0 0 0.05" rpy="0 0 0"/><mass value="5"/><inertia ixx="0.05" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.05"/></inertial>
   </link>
   <joint name="torso2" type="revolute">
-    <origin xyz="0 0 0.1" rpy="0 0 0"/>
+    <origin xyz="0 0 0.1" rpy="0 0.45 0"/>
     <parent link="torso_link1"/>
     <child link="torso_link2"/>
     <axis xyz="0 1 0"/>
@@ -50,7 +51,7 @@
     <inertial><origin xyz="0 0 0.15" rpy="0 0 0"/><mass value="5"/><inertia ixx="0.05" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.05"/></inertial>
   </link>
   <joint name="torso4" type="revolute">
-    <origin xyz="0 0 0.3" rpy="0 0 0"/>
+    <origin xyz="0 0 0.3" rpy="0 -0.15 0"/>
     <parent link="torso_link3"/>
     <child link="torso_link4"/>
     <axis xyz="0 -1 0"/>

@@ -1,0 +1,30 @@
+"""Conversions between :class:`tampkit.model.Pose` and 4x4 homogeneous matrices."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+from tampkit_plugins.ompl.robot_model import FloatArray
+
+from tampkit.model import Pose
+
+
+def pose_matrix(pose: Pose) -> FloatArray:
+    """The 4x4 matrix of a pose (quaternion ``(w, x, y, z)``)."""
+    w, x, y, z = pose.orientation
+    matrix = np.eye(4)
+    matrix[:3, :3] = Rotation.from_quat((x, y, z, w)).as_matrix()
+    matrix[:3, 3] = pose.position
+    return matrix
+
+
+def matrix_pose(matrix: FloatArray) -> Pose:
+    """The pose of a 4x4 rigid transform."""
+    x, y, z, w = Rotation.from_matrix(matrix[:3, :3]).as_quat()
+    return Pose(tuple(float(v) for v in matrix[:3, 3]), (float(w), float(x), float(y), float(z)))
+
+
+def rotation_error(target: FloatArray, current: FloatArray) -> FloatArray:
+    """Rotation vectors (N, 3) taking ``current`` (N, 3, 3) to ``target`` (N, 3, 3), in the world frame."""
+    relative = target @ np.swapaxes(current, 1, 2)
+    return Rotation.from_matrix(relative).as_rotvec()
