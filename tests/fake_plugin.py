@@ -186,6 +186,7 @@ def tampkit_register_components(registry: ComponentRegistry) -> None:
 
 
 FAKE_ARM = Path(__file__).parent / "data" / "fake_arm.urdf"
+FAKE_CONF = Path(__file__).parent / "conf"
 
 FAKE_OVERRIDES = [
     "+robot=kuka",
@@ -193,7 +194,7 @@ FAKE_OVERRIDES = [
     "robot.arms={arm: {joints: [j1, j2], tool_link: tool, home: [0, 0]}}",
     "+scene=tray_a",
     "scene.cups=2",
-    *(f"{group}.name=fake" for group in ("planner", "predicates", "optimiser", "motion", "simulator")),
-    *(f"{group}.params={{}}" for group in ("planner", "predicates", "optimiser", "motion", "simulator")),
+    f"hydra.searchpath=[file://{FAKE_CONF}]",
+    *(f"{group}=fake" for group in ("planner", "predicates", "optimiser", "motion", "simulator")),
 ]
 """Overrides that select every fake (append more to script them)."""

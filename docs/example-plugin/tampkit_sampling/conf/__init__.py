@@ -1,0 +1,1 @@
+"""Hydra configs of the sampling optimiser (add with hydra.searchpath=[pkg://tampkit_sampling.conf])."""

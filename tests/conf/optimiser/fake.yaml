@@ -1,0 +1,3 @@
+# The scripted fake of tests/fake_plugin.py.
+name: fake
+params: {}
