@@ -186,6 +186,7 @@ class Execution:
         body = self.world.bodies[name]
         if self.control is None or arm is None or step.trajectory is None:
             body.kinematic = False
+            body.wake_up()
             return self._settle(_NO_CONTACTS)
         self.control.detach()
         self.control.set_gripper(arm, closed=False)

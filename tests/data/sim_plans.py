@@ -15,14 +15,17 @@ from pathlib import Path
 
 from tampkit.model import (
     GeometricPlan,
+    GeometricState,
     GeometricStep,
     Grasp,
     Pose,
     Primitive,
     PrimitiveKind,
     Scene,
+    Shape,
     SymbolicAction,
     Trajectory,
+    WorldObject,
 )
 from tampkit.robot import ArmSpec, RobotSpec
 
@@ -43,6 +46,29 @@ CARRY_HEIGHT = 0.98
 """The tool's height when travelling."""
 BACK_OFF = 0.09
 PLACE_CLEARANCE = 0.003
+
+
+TABLE_TOP = 0.72
+TRAY_TOP = 0.74
+CUP_SIZE = (0.08, 0.08, 0.10)
+
+
+def tray_scene(cups: int = 4, obstacles: dict[str, tuple[Pose, tuple[float, float, float]]] | None = None) -> Scene:
+    """The scene ``tray_a``: a table, an empty tray, ``cups`` cups beside it, and
+    the given fixed obstacles (pose and size by name)."""
+    objects = [
+        WorldObject("table", "table", (1.0, 0.8, 0.72)),
+        WorldObject("tray", "tray", (0.40, 0.30, 0.02)),
+    ]
+    poses = {"table": Pose((0.15, 0.0, 0.0)), "tray": Pose((0.05, 0.0, TABLE_TOP))}
+    for index in range(cups):
+        name = f"cup{index + 1}"
+        objects.append(WorldObject(name, "cup", CUP_SIZE, Shape.CUP, True, ("stackable",)))
+        poses[name] = Pose((-0.20 + 0.13 * index, 0.25, TABLE_TOP))
+    for name, (pose, size) in (obstacles or {}).items():
+        objects.append(WorldObject(name, "obstacle", size))
+        poses[name] = pose
+    return Scene("tray_a", tuple(objects), GeometricState(poses), "(forall (?c - cup) (not (touching ?c table)))")
 
 
 def robot(base: tuple[float, float, float] = (-0.7, 0.0, 0.72)) -> RobotSpec:
