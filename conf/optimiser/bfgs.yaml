@@ -1,2 +1,12 @@
+# The reverse mapping (Section 3): BFGS over the placed objects' positions, random restarts from
+# positive examples until Pr(S|G) >= target or the restart budget is spent; masks (Eqs. 7-8) for
+# geometric backtracking with a standard deviation of mask_scale x the moved object's size.
 name: bfgs
-params: {}
+params:
+  restarts: 30
+  target: 0.95
+  max_iterations: 200
+  mask_scale: 0.5
+  mask_limit: 0.5
+  penetration_weight: 100000.0
+  collision_margin: 0.002

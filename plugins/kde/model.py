@@ -109,6 +109,10 @@ class KdePredicateModel:
         """The probability from which an atom holds."""
         return self._threshold
 
+    def positive_examples(self, predicate: str) -> FloatArray:
+        """The positive training examples of ``predicate`` (the optimiser's initial estimates)."""
+        return self.predicates[predicate].dataset.positives
+
     def evaluate(self, predicate: str, features: FloatArray, *, gradient: bool = False) -> PredicateEvaluation:
         """``log Pr`` and ``log (1 - Pr)`` of ``predicate`` for (N, D) features, with gradients if asked."""
         learned = self.predicates.get(predicate)

@@ -1,0 +1,45 @@
+"""The ``bfgs`` geometry optimiser (Sections 2-3 of the paper): maximise
+``Pr(S|G)`` over the placed objects' poses with BFGS, random restarts from
+positive examples, masks for geometric backtracking, FCL collision checks.
+
+Choose it with ``optimiser=bfgs``; its parameters are in ``conf/optimiser/bfgs.yaml``.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from tampkit_plugins.bfgs.params import BfgsParams
+
+from tampkit.components import ComponentContext, ComponentKind
+from tampkit.errors import InputError
+from tampkit.hookspecs import hookimpl
+
+if TYPE_CHECKING:
+    from tampkit_plugins.bfgs.optimiser import BfgsOptimiser
+
+    from tampkit.registry import ComponentRegistry
+
+
+def build(context: ComponentContext) -> BfgsOptimiser:
+    """The factory of ``optimiser=bfgs``."""
+    from tampkit_plugins.bfgs.optimiser import BfgsOptimiser
+
+    params = BfgsParams(**context.params)
+    if params.restarts < 1 or params.max_iterations < 1:
+        raise InputError("optimiser.params: restarts and max_iterations must be at least 1")
+    if not 0.0 < params.target <= 1.0 or params.mask_scale <= 0 or not 0.0 < params.mask_limit < 1.0:
+        raise InputError("optimiser.params: target must lie in (0, 1], mask_scale > 0, mask_limit in (0, 1)")
+    return BfgsOptimiser(params)
+
+
+@hookimpl
+def tampkit_register_components(registry: ComponentRegistry) -> None:
+    """Register ``optimiser=bfgs``."""
+    registry.add(
+        ComponentKind.GEOMETRY_OPTIMISER,
+        "bfgs",
+        build,
+        params=BfgsParams,
+        description="BFGS over the placed objects' poses with restarts, masks and FCL checks (Eqs. 1, 7-8)",
+    )

@@ -1,0 +1,342 @@
+"""The ``bfgs`` geometry optimiser: the reverse mapping of Section 3.
+
+For a :class:`~tampkit.components.GeometryRequest` it maximises
+``Pr(S|G)`` (Eq. 1) over the positions of the placed objects with BFGS,
+restarting from initial estimates drawn from the predicates' positive
+examples until the probability reaches the target or the restart budget or
+deadline runs out. A solution is accepted when every literal holds at the
+model's threshold, no two objects collide (FCL) and no backtracking mask is
+strong there.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+import numpy.typing as npt
+from tampkit_plugins.bfgs.contact import ContactPairs, collisions
+from tampkit_plugins.bfgs.objective import Evaluation, LiteralGroup, Objective, constant_features
+from tampkit_plugins.bfgs.params import BfgsParams
+
+from tampkit.components import GeometryRequest, GeometryResult, PredicateModel, StageStatus
+from tampkit.model import Failure, Literal, Pose, Stage, WorldObject
+
+FloatArray = npt.NDArray[np.float64]
+
+NO_GEOMETRY = "no_geometry"
+
+
+@runtime_checkable
+class ExampleSource(Protocol):
+    """A predicate model that can hand out its positive training examples."""
+
+    def positive_examples(self, predicate: str) -> FloatArray:
+        """The positive examples of ``predicate`` as (n, D) feature rows."""
+        ...
+
+
+@dataclass(frozen=True)
+class _Candidate:
+    variables: FloatArray
+    evaluation: Evaluation
+    violated: tuple[Literal, ...]
+    collisions: tuple[tuple[str, str], ...]
+    masked: tuple[Literal, ...]
+
+    @property
+    def valid(self) -> bool:
+        return not (self.violated or self.collisions or self.masked)
+
+
+def _failure(message: str, **details: object) -> GeometryResult:
+    return GeometryResult(StageStatus.FAILED, failure=Failure(Stage.GEOMETRY, NO_GEOMETRY, message, details))
+
+
+def static_problems(request: GeometryRequest) -> GeometryResult | None:
+    """A failure for requests no pose can satisfy or that name unknown things, else None."""
+    names = {o.name for o in request.scene.objects}
+    unknown = sorted({n for n in request.place if n not in names})
+    if unknown:
+        return _failure(f"cannot place unknown objects {unknown}", reason="unknown_object", objects=unknown)
+    missing = sorted(names - set(request.place) - set(request.fixed.poses))
+    if missing:
+        return _failure(f"objects {missing} are neither placed nor fixed", reason="unknown_pose", objects=missing)
+    by_atom: dict[object, bool] = {}
+    for literal in request.literals:
+        atom = literal.atom
+        if atom.predicate not in request.model.signatures:
+            return _failure(f"{literal} is not a learned predicate", reason="unknown_predicate", literal=str(literal))
+        if any(a not in names for a in atom.args):
+            return _failure(f"{literal} names an unknown object", reason="unknown_object", literal=str(literal))
+        if len(set(atom.args)) != len(atom.args) and literal.positive:
+            return _failure(f"{literal} relates an object to itself", reason="self_relation", literal=str(literal))
+        if by_atom.get(atom, literal.positive) is not literal.positive:
+            return _failure(f"{atom} is asked to hold and not to hold", reason="contradiction", atom=str(atom))
+        by_atom[atom] = literal.positive
+    return None
+
+
+class BfgsOptimiser:
+    """Implements :class:`tampkit.components.GeometryOptimiser` with BFGS and random restarts."""
+
+    def __init__(self, params: BfgsParams) -> None:
+        self.params = params
+
+    def solve(self, request: GeometryRequest) -> GeometryResult:
+        """Poses for ``request.place`` making ``request.literals`` hold, or a ``no_geometry`` failure."""
+        problem = static_problems(request)
+        if problem is not None:
+            return problem
+        if not request.place:
+            return GeometryResult(StageStatus.OK, poses={}, probability=1.0)
+        setup = _Setup.build(request, self.params)
+        rng = np.random.default_rng(request.seed)
+        best: _Candidate | None = None
+        best_any: _Candidate | None = None
+        restarts = 0
+        from scipy.optimize import minimize
+
+        for attempt in range(1, self.params.restarts + 1):
+            if request.deadline.expired:
+                break
+            restarts = attempt
+            start = setup.initial_variables(rng)
+            result = minimize(
+                setup.objective,
+                start,
+                jac=True,
+                method="BFGS",
+                options={"maxiter": self.params.max_iterations, "gtol": 1e-5},
+            )
+            candidate = setup.judge(result.x)
+            if (
+                best_any is None
+                or candidate.evaluation.masked_log_probability > best_any.evaluation.masked_log_probability
+            ):
+                best_any = candidate
+            if candidate.valid and (
+                best is None or candidate.evaluation.masked_log_probability > best.evaluation.masked_log_probability
+            ):
+                best = candidate
+            if best is not None and math.exp(best.evaluation.log_probability) >= self.params.target:
+                break
+        if best is not None:
+            poses = setup.objective.poses(best.variables)
+            return GeometryResult(StageStatus.OK, poses=poses, probability=math.exp(best.evaluation.log_probability))
+        details = {"restarts": restarts, "literals": [str(lit) for lit in request.literals]}
+        if best_any is not None:
+            details.update(
+                best_probability=math.exp(best_any.evaluation.log_probability),
+                violated=[str(lit) for lit in best_any.violated],
+                collisions=[list(pair) for pair in best_any.collisions],
+                masked=[str(lit) for lit in best_any.masked],
+            )
+        if request.deadline.expired:
+            failure = Failure(Stage.GEOMETRY, "timeout", f"out of time after {restarts} restarts", details)
+            return GeometryResult(StageStatus.TIMEOUT, failure=failure)
+        reason = _describe(best_any)
+        return _failure(f"no geometry for {', '.join(request.place)} after {restarts} restarts: {reason}", **details)
+
+
+def _describe(candidate: _Candidate | None) -> str:
+    if candidate is None:
+        return "no restart ran"
+    parts = []
+    if candidate.violated:
+        parts.append("the best solution misses " + " ".join(str(lit) for lit in candidate.violated))
+    if candidate.collisions:
+        parts.append("it collides: " + ", ".join(f"{a}-{b}" for a, b in candidate.collisions))
+    if candidate.masked:
+        parts.append("it repeats a rejected solution")
+    return "; ".join(parts)
+
+
+@dataclass(frozen=True)
+class _Setup:
+    """Everything derived once per request: the objective, the anchors for initial estimates, the FCL inputs."""
+
+    request: GeometryRequest
+    params: BfgsParams
+    objects: tuple[WorldObject, ...]
+    poses: tuple[Pose, ...]
+    placed: tuple[int, ...]
+    nested: frozenset[tuple[int, int]]
+    objective: Objective
+    anchors: dict[int, list[tuple[str, int]]]
+
+    @classmethod
+    def build(cls, request: GeometryRequest, params: BfgsParams) -> _Setup:
+        objects = request.scene.objects
+        index = {o.name: i for i, o in enumerate(objects)}
+        poses = tuple(
+            request.fixed.poses[o.name] if o.name in request.fixed else request.scene.initial[o.name] for o in objects
+        )
+        placed = tuple(index[name] for name in request.place)
+        cup_types = {o.name for o in objects if o.type == "cup"}
+        nested = frozenset(
+            (index[lit.atom.args[0]], index[lit.atom.args[1]])
+            for lit in request.literals
+            if lit.positive
+            and lit.atom.predicate == "above"
+            and len(lit.atom.args) == 2
+            and set(lit.atom.args) <= cup_types
+        )
+        groups = _groups(request, objects, poses, index, params)
+        contacts = ContactPairs.build(objects, placed, set(nested))
+        objective = Objective(request.model, objects, poses, placed, groups, contacts, params.penetration_weight)
+        anchors: dict[int, list[tuple[str, int]]] = {i: [] for i in placed}
+        for lit in request.literals:
+            if lit.positive and len(lit.atom.args) == 2 and index[lit.atom.args[0]] in anchors:
+                anchors[index[lit.atom.args[0]]].append((lit.atom.predicate, index[lit.atom.args[1]]))
+        return cls(request, params, tuple(objects), poses, placed, nested, objective, anchors)
+
+    def initial_variables(self, rng: np.random.Generator) -> FloatArray:
+        """Initial positions: each placed object set relative to one of its
+        positive literals' other object by a random positive example of that
+        predicate (objects anchored on other placed objects after those)."""
+        positions: dict[int, FloatArray] = {}
+        pending = list(self.placed)
+        model = self.request.model
+        for _ in range(len(pending) + 1):
+            for i in list(pending):
+                options = [(p, j) for p, j in self.anchors[i] if j not in pending or j == i]
+                if self.anchors[i] and not options:
+                    continue
+                pending.remove(i)
+                positions[i] = self._draw(rng, i, options, positions, model)
+        for i in pending:
+            positions[i] = self._draw(rng, i, [], positions, model)
+        return self.objective.variables(positions)
+
+    def _draw(
+        self,
+        rng: np.random.Generator,
+        i: int,
+        options: Sequence[tuple[str, int]],
+        positions: dict[int, FloatArray],
+        model: PredicateModel,
+    ) -> FloatArray:
+        base = np.array(self.poses[i].position)
+        if not options:
+            return base + rng.normal(0.0, 0.05, size=3) * (1, 1, 0)
+        predicate, j = options[int(rng.integers(len(options)))]
+        anchor = positions.get(j, np.array(self.poses[j].position))
+        translations = self._matching_translations(model, predicate, i, j)
+        if translations is None or len(translations) == 0:
+            size = np.array(self.objects[j].size)
+            return anchor + rng.uniform(-0.5, 0.5, size=3) * size * (1, 1, 0) + (0, 0, size[2])
+        return anchor + translations[int(rng.integers(len(translations)))]
+
+    def _matching_translations(self, model: PredicateModel, predicate: str, i: int, j: int) -> FloatArray | None:
+        """The translations of the positive examples whose object sizes match this pair's."""
+        if not isinstance(model, ExampleSource):
+            return None
+        examples = model.positive_examples(predicate)
+        sizes = np.concatenate([self.objects[i].size, self.objects[j].size])
+        match = np.all(np.abs(examples[:, :6] - sizes) < 1e-6, axis=1)
+        rows: FloatArray = examples[match, 6:9]
+        return rows
+
+    def judge(self, variables: FloatArray) -> _Candidate:
+        """Check a BFGS result: literals at the model's threshold, FCL collisions, masks."""
+        evaluation = self.objective.evaluate(variables)
+        threshold = self.request.model.threshold
+        violated = tuple(
+            lit
+            for lit, p in evaluation.literal_probabilities.items()
+            if (p < threshold if lit.positive else p <= 1.0 - threshold)
+        )
+        masked = tuple(lit for lit, value in evaluation.mask_values.items() if value > self.params.mask_limit)
+        placed_poses = self.objective.poses(variables)
+        poses = [placed_poses.get(o.name, pose) for o, pose in zip(self.objects, self.poses, strict=True)]
+        colliding = collisions(self.objects, poses, self.placed, set(self.nested), self.params.collision_margin)
+        return _Candidate(variables, evaluation, violated, tuple(colliding), masked)
+
+
+def _groups(
+    request: GeometryRequest,
+    objects: Sequence[WorldObject],
+    poses: Sequence[Pose],
+    index: dict[str, int],
+    params: BfgsParams,
+) -> list[LiteralGroup]:
+    """The literals grouped by predicate, with their constant features and masks.
+
+    A mask (Eq. 7) is kept per predicate: every rejected solution in
+    ``request.avoid`` contributes, for each positive literal about a placed
+    object, the translation it had there; it then masks that translation for
+    every literal of the predicate whose objects have the same sizes, so a
+    place found not to fit is avoided by every cup.
+    """
+    placed = set(request.place)
+    by_predicate: dict[str, list[Literal]] = {}
+    for literal in request.literals:
+        by_predicate.setdefault(literal.atom.predicate, []).append(literal)
+    groups = []
+    for predicate, literals in sorted(by_predicate.items()):
+        first = np.array([index[lit.atom.args[0]] for lit in literals], dtype=np.intp)
+        unary = len(literals[0].atom.args) == 1
+        second = first if unary else np.array([index[lit.atom.args[1]] for lit in literals], dtype=np.intp)
+        base = constant_features(objects, poses, first, None if unary else second)
+        masks = _mask_centres(request, objects, index, literals, placed, unary, params.mask_scale)
+        mask_means, mask_sigmas = [], []
+        for row, lit in enumerate(literals):
+            means = [m for size, m, _ in masks if lit.positive and np.allclose(size, _pair_sizes(base[row], unary))]
+            sigmas = [s for size, _, s in masks if lit.positive and np.allclose(size, _pair_sizes(base[row], unary))]
+            mask_means.append(np.array(means).reshape(-1, 3))
+            mask_sigmas.append(np.array(sigmas).reshape(-1, 3))
+        groups.append(
+            LiteralGroup(
+                predicate,
+                tuple(literals),
+                first,
+                second,
+                np.array([lit.positive for lit in literals]),
+                base,
+                tuple(mask_means),
+                tuple(mask_sigmas),
+            )
+        )
+    return groups
+
+
+def _pair_sizes(row: FloatArray, unary: bool) -> FloatArray:
+    sizes: FloatArray = row[:3] if unary else row[:6]
+    return sizes
+
+
+def _mask_centres(
+    request: GeometryRequest,
+    objects: Sequence[WorldObject],
+    index: dict[str, int],
+    literals: Sequence[Literal],
+    placed: set[str],
+    unary: bool,
+    scale: float,
+) -> list[tuple[FloatArray, FloatArray, FloatArray]]:
+    """(object sizes, mask mean over the translation, standard deviations) per masked state of a predicate."""
+    centres = []
+    for rejected in request.avoid:
+        for lit in literals:
+            args = lit.atom.args
+            if (
+                not lit.positive
+                or not placed.intersection(args)
+                or not all(a in rejected or a in request.fixed for a in args)
+            ):
+                continue
+            moved = objects[index[next(a for a in args if a in placed)]]
+            sigma = np.array(moved.size) * scale
+            state = [rejected.poses.get(a, request.fixed.poses.get(a)) for a in args]
+            first = objects[index[args[0]]]
+            if unary:
+                centres.append((np.array(first.size), np.array(state[0].position), sigma))
+            else:
+                second = objects[index[args[1]]]
+                sizes = np.concatenate([first.size, second.size])
+                centres.append((sizes, np.array(state[0].position) - np.array(state[1].position), sigma))
+    return centres

@@ -1,0 +1,29 @@
+"""The config parameters of the ``bfgs`` geometry optimiser (``conf/optimiser/bfgs.yaml``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass
+class BfgsParams:
+    """How hard the optimiser tries and what it accepts.
+
+    ``restarts`` is the restart budget (each restart draws new initial poses
+    from positive examples); the search stops early once ``Pr(S|G)`` reaches
+    ``target``. ``max_iterations`` bounds one BFGS run. ``mask_scale`` is the
+    standard deviation of a backtracking mask (Eq. 7) as a fraction of the
+    moved object's size; a solution counts as different from a masked one
+    when no mask exceeds ``mask_limit`` there. ``penetration_weight`` weighs
+    the squared depth (metres) by which objects interpenetrate;
+    ``collision_margin`` is how deep (metres) contact may press in before
+    FCL calls it a collision.
+    """
+
+    restarts: int = 30
+    target: float = 0.95
+    max_iterations: int = 200
+    mask_scale: float = 0.5
+    mask_limit: float = 0.5
+    penetration_weight: float = 1.0e5
+    collision_margin: float = 0.002
