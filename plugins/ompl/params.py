@@ -1,0 +1,42 @@
+"""The parameters of the ``ompl`` motion planner (``motion.params``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class OmplParams:
+    """How the ``ompl`` motion planner plans.
+
+    ``planner`` names an OMPL geometric planner; ``time_limit`` bounds each
+    free motion and ``simplify_time`` its shortcutting (seconds). Edges are
+    checked every ``resolution`` radians (joint-space distance). Grasps are
+    tried from above at ``top_grasp_yaws`` (degrees about the object's axis,
+    ``top_grasp_depth`` metres below its top) and, when ``side_grasps``, from
+    the side at ``side_grasp_azimuths`` (degrees from the direction of the
+    robot's base to the object). The hand approaches and retreats
+    ``approach_distance`` along the tool axis and lifts and lowers objects
+    ``lift_distance`` vertically, in ``straight_steps`` Cartesian steps.
+    ``fixed_joints`` sets joints that are never planned (a torso), which
+    otherwise rest at 0 clipped to their limits.
+    """
+
+    planner: str = "RRTConnect"
+    time_limit: float = 1.0
+    simplify_time: float = 0.02
+    resolution: float = 0.02
+    planner_range: float = 0.0
+    top_grasp_yaws: list[float] = field(default_factory=lambda: [0.0, 90.0, 45.0, 135.0])
+    top_grasp_depth: float = 0.03
+    side_grasps: bool = True
+    side_grasp_azimuths: list[float] = field(default_factory=lambda: [0.0, -30.0, 30.0])
+    side_grasp_height: float = 0.5
+    approach_distance: float = 0.08
+    lift_distance: float = 0.08
+    straight_steps: int = 8
+    ik_seeds: int = 6
+    held_margin: float = 0.003
+    velocity_scale: float = 0.5
+    gripper_time: float = 0.5
+    fixed_joints: dict[str, float] = field(default_factory=dict)

@@ -1,0 +1,463 @@
+"""The ``ompl`` motion planner: grasps and arm trajectories for every step of a geometric plan.
+
+A grasp step plans a free motion to above the object, a straight approach and
+the gripper's closing; the grasp is chosen so that every later placement of
+the object with it is reachable and collision-free (a grasp that cannot put
+the object down is useless). A move step lifts the object, plans a free
+motion to above its new place and lowers it; a release step opens the
+gripper and retreats along the tool axis.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from tampkit.components import ComponentContext, MotionRequest, MotionResult, StageStatus
+from tampkit.errors import InputError
+from tampkit.model import Failure, GeometricPlan, GeometricStep, Grasp, Pose, PrimitiveKind, Stage, Trajectory
+from tampkit_plugins.ompl.arm import Arm
+from tampkit_plugins.ompl.collision import CollisionChecker, HeldObject, Obstacle, object_solid, scene_obstacles
+from tampkit_plugins.ompl.grasps import GraspCandidate, side_grasps, top_grasps
+from tampkit_plugins.ompl.params import OmplParams
+from tampkit_plugins.ompl.planning import JointSpacePlanner, check_planner_name
+from tampkit_plugins.ompl.robot_model import FloatArray, check_robot_spec, load_robot_model
+from tampkit_plugins.ompl.transforms import matrix_pose, pose_matrix
+
+
+class StepFailure(Exception):
+    """Carries a :class:`Failure` out of the nested step planning (caught in :meth:`OmplMotionPlanner.plan`)."""
+
+    def __init__(self, failure: Failure) -> None:
+        super().__init__(failure.message)
+        self.failure = failure
+
+
+def _failure(reason: str, message: str, **details: Any) -> Failure:
+    return Failure(Stage.MOTION, reason, message, details)
+
+
+@dataclass
+class _Held:
+    arm: Arm
+    name: str
+    grasp: GraspCandidate
+    object_in_tool: FloatArray
+
+
+@dataclass(frozen=True)
+class _Placement:
+    q: FloatArray
+    lowering: FloatArray  # from above the place down to it
+
+
+class OmplMotionPlanner:
+    """Plans a run's motions with OMPL for its robot and scene (see the module docstring)."""
+
+    def __init__(self, context: ComponentContext) -> None:
+        from ompl import util as ou
+
+        self.params = OmplParams(**context.params)
+        check_planner_name(self.params.planner)
+        if context.robot is None:
+            raise InputError("motion=ompl needs a robot: add +robot=kuka or +robot=justin")
+        self.scene = context.scene
+        self.robot = context.robot
+        self.model = load_robot_model(self.robot.urdf)
+        check_robot_spec(self.model, self.robot, f"robot config {self.robot.name!r}")
+        unknown = sorted(set(self.params.fixed_joints) - set(self.model.joints))
+        if unknown:
+            raise InputError(f"motion.params.fixed_joints: {unknown} are not joints of {self.robot.urdf}")
+        base = pose_matrix(self.robot.base)
+        self.arms = []
+        for spec in self.robot.arms:
+            fixed = {j: v for other in self.robot.arms if other is not spec for j, v in zip(other.joints, other.home)}
+            self.arms.append(Arm(self.model, spec, base, {**fixed, **self.params.fixed_joints}))
+        self._check_base()
+        ou.setLogLevel(ou.LOG_ERROR)
+        ou.RNG.setSeed(context.seed % 2**31 + 1)
+        self.rng = np.random.default_rng(context.seed)
+        self.paths = JointSpacePlanner(
+            self.arms[0].open.lower, self.arms[0].open.upper, self.params.planner, self.params.planner_range
+        )
+
+    def _check_base(self) -> None:
+        obstacles = scene_obstacles(self.scene, dict(self.scene.initial.poses), skip=[o.name for o in self.scene.movable])
+        for arm in self.arms:
+            blocked = CollisionChecker(arm.open, obstacles).static_collisions()
+            if blocked:
+                link, name = blocked[0]
+                raise InputError(
+                    f"robot.base {list(self.robot.base.position)}: the link {link!r} of {self.robot.urdf} is inside "
+                    f"the scene's {name!r}; move the robot's base"
+                )
+
+    # --- the plan ---------------------------------------------------------------
+
+    def plan(self, request: MotionRequest) -> MotionResult:
+        """Fill in every step's grasp and trajectory, or say which step fails and why."""
+        plan = request.plan
+        self._deadline = request.deadline
+        poses = dict(plan.initial.poses)
+        self._q = {arm.name: arm.home.copy() for arm in self.arms}
+        self._held: _Held | None = None
+        steps: list[GeometricStep] = []
+        try:
+            for index, step in enumerate(plan.steps):
+                if self._deadline.expired:
+                    return MotionResult(
+                        StageStatus.TIMEOUT,
+                        failure=_failure("timeout", f"the run's time ran out at step {index}", step=index),
+                    )
+                steps.append(self._step(plan, index, step, poses))
+                poses = dict(step.state.poses)
+        except StepFailure as stop:
+            return MotionResult(StageStatus.FAILED, failure=stop.failure)
+        return MotionResult(StageStatus.OK, plan=plan.with_steps(steps))
+
+    def _step(self, plan: GeometricPlan, index: int, step: GeometricStep, poses: dict[str, Pose]) -> GeometricStep:
+        kind = step.primitive.kind
+        if kind is PrimitiveKind.NONE:
+            return step
+        try:
+            name = step.action.args[step.primitive.object_arg]
+        except IndexError:
+            raise StepFailure(
+                _failure("bad_step", f"step {index} ({step.action}) has no argument {step.primitive.object_arg}", step=index)
+            ) from None
+        if kind is PrimitiveKind.GRASP:
+            grasp, trajectory = self._grasp(plan, index, name, poses)
+            return replace(step, grasp=grasp, trajectory=trajectory)
+        held = self._held
+        if held is None or held.name != name:
+            message = f"step {index} ({step.action}) needs {name} in the hand, but the hand holds {held and held.name}"
+            raise StepFailure(_failure("not_holding", message, step=index, object=name))
+        grasp = Grasp(name, matrix_pose(held.object_in_tool))
+        if kind is PrimitiveKind.MOVE:
+            return replace(step, grasp=grasp, trajectory=self._move(plan, index, held, poses))
+        return replace(step, grasp=grasp, trajectory=self._release(index, held, dict(step.state.poses)))
+
+    # --- grasp ------------------------------------------------------------------
+
+    def _arms_for(self, position: FloatArray) -> list[Arm]:
+        if self.robot.active_arm != "auto":
+            return [a for a in self.arms if a.name == self.robot.active_arm]
+        return sorted(self.arms, key=lambda a: float(np.linalg.norm(a.shoulder() - position)))
+
+    def _candidates(self, name: str, pose: Pose, arm: Arm) -> list[GraspCandidate]:
+        obj = self.scene.object(name)
+        params = self.params
+        grasps = top_grasps(obj, params.top_grasp_yaws, params.top_grasp_depth)
+        if params.side_grasps:
+            towards = pose_matrix(pose)[:3, 3] - self.robot.base.position
+            local = pose_matrix(pose)[:3, :3].T @ towards
+            heading = math.atan2(local[1], local[0])
+            azimuths = [heading + math.radians(a) for a in params.side_grasp_azimuths]
+            grasps += side_grasps(obj, azimuths, params.side_grasp_height)
+        opening = abs(arm.spec.gripper_open - arm.spec.gripper_closed)
+        return [g for g in grasps if g.width < opening]
+
+    def _seeds(self, arm: Arm, reference: FloatArray) -> FloatArray:
+        extra = max(0, self.params.ik_seeds - 2)
+        kin = arm.open
+        return np.vstack([reference, arm.home, self.rng.uniform(kin.lower, kin.upper, size=(extra, len(reference)))])
+
+    def _grasp(self, plan: GeometricPlan, index: int, name: str, poses: dict[str, Pose]) -> tuple[Grasp, Trajectory]:
+        if self._held is not None:
+            message = f"step {index}: grasping {name} while holding {self._held.name}"
+            raise StepFailure(_failure("hand_full", message, step=index, object=name))
+        object_matrix = pose_matrix(poses[name])
+        problems: list[Failure] = []
+        for arm in self._arms_for(object_matrix[:3, 3]):
+            checker = CollisionChecker(arm.open, scene_obstacles(self.scene, poses))
+            start = self._q[arm.name]
+            if not checker.valid(start)[0]:
+                problems.append(self._start_in_collision(index, name, checker, start))
+                continue
+            candidates = self._candidates(name, poses[name], arm)
+            targets = np.array([object_matrix @ g.tool_in_object for g in candidates])
+            outcome = arm.ik(arm.open, checker, targets, start, self._seeds(arm, start))
+            if not any(outcome.solutions):
+                blocked = sorted({b for pairs in outcome.collisions for _a, b in pairs})
+                problems.append(
+                    _failure(
+                        "ik_unreachable",
+                        f"step {index}: no collision-free grasp of {name} is within reach of arm {arm.name}",
+                        step=index,
+                        object=name,
+                        arm=arm.name,
+                        reached=any(outcome.reached),
+                        blocked_by=blocked,
+                    )
+                )
+                continue
+            for grasp, solutions in zip(candidates, outcome.solutions, strict=True):
+                for q_grasp in solutions[:2]:
+                    found = self._try_grasp(plan, index, name, arm, checker, grasp, q_grasp, problems)
+                    if found is not None:
+                        return found
+        raise StepFailure(_most_telling(problems))
+
+    def _try_grasp(
+        self,
+        plan: GeometricPlan,
+        index: int,
+        name: str,
+        arm: Arm,
+        checker: CollisionChecker,
+        grasp: GraspCandidate,
+        q_grasp: FloatArray,
+        problems: list[Failure],
+    ) -> tuple[Grasp, Trajectory] | None:
+        params = self.params
+        tool = arm.open.tool(q_grasp)[0]
+        back = -tool[:3, 2] * params.approach_distance
+        retreat = arm.straight(arm.open, checker, q_grasp, back, params.straight_steps, params.resolution)
+        if retreat is None:
+            problems.append(
+                _failure("ik_unreachable", f"step {index}: no straight approach to {name} ({grasp.describe()})",
+                         step=index, object=name, arm=arm.name, grasp=grasp.describe())
+            )
+            return None
+        object_in_tool = np.linalg.inv(tool) @ pose_matrix(plan_pose(plan, index, name))
+        held = _Held(arm, name, grasp, object_in_tool)
+        for later in _later_moves(plan, index, name):
+            placed = self._placement(plan, later, held, q_grasp)
+            if isinstance(placed, Failure):
+                problems.append(placed)
+                return None
+        path = self._free_path(index, name, arm, checker, self._q[arm.name], retreat[-1], problems)
+        if path is None:
+            return None
+        self._held = held
+        self._q[arm.name] = q_grasp
+        opened, closed = arm.spec.gripper_open, arm.spec.gripper_closed
+        waypoints = [(q, opened) for q in path] + [(q, opened) for q in retreat[::-1][1:]] + [(q_grasp, closed)]
+        return Grasp(name, matrix_pose(object_in_tool)), self._trajectory(arm, waypoints)
+
+    def _free_path(
+        self,
+        index: int,
+        name: str,
+        arm: Arm,
+        checker: CollisionChecker,
+        start: FloatArray,
+        goal: FloatArray,
+        problems: list[Failure],
+    ) -> FloatArray | None:
+        params = self.params
+        result = self.paths.plan(
+            checker,
+            start,
+            goal,
+            time_limit=self._deadline.bounded(params.time_limit),
+            simplify_time=self._deadline.bounded(params.simplify_time),
+            resolution=params.resolution,
+        )
+        if result.path is None:
+            problems.append(
+                _failure(
+                    "no_path",
+                    f"step {index}: {params.planner} found no path for {name} in {params.time_limit:g} s",
+                    step=index,
+                    object=name,
+                    arm=arm.name,
+                    planner_status=result.status,
+                )
+            )
+        return result.path
+
+    # --- move -------------------------------------------------------------------
+
+    def _holding_checker(self, plan: GeometricPlan, index: int, held: _Held) -> CollisionChecker:
+        """The checker for carrying ``held`` during step ``index``: the other objects at
+        their poses before the step, and the held one in the hand, not checked against
+        what it rests in or on at either end (a nested cup)."""
+        before = dict(plan_state_before(plan, index))
+        after = dict(plan.steps[index].state.poses)
+        others = scene_obstacles(self.scene, before, skip=[held.name])
+        obj = self.scene.object(held.name)
+        margin = self.params.held_margin
+        ignores = set()
+        for pose in (before[held.name], after[held.name]):
+            solid = object_solid(obj, pose, shrink=margin)
+            ignores |= {o.name for o in others if _overlaps(solid, o)}
+        local = object_solid(obj, Pose((0.0, 0.0, 0.0)), shrink=margin)
+        in_tool = held.object_in_tool @ local.centre
+        gripper_links = frozenset(_gripper_links(held.arm))
+        attached = HeldObject(held.name, local.kind, local.dims, in_tool, gripper_links)
+        kinematics = held.arm.holding(held.grasp.width)
+        return CollisionChecker(kinematics, others, held=attached, held_ignores=ignores)
+
+    def _placement(self, plan: GeometricPlan, index: int, held: _Held, reference: FloatArray) -> _Placement | Failure:
+        """Where the arm puts ``held`` down at step ``index``, with the lowering, and
+        checked that the gripper can open and retreat there."""
+        params, arm = self.params, held.arm
+        checker = self._holding_checker(plan, index, held)
+        target = pose_matrix(plan.steps[index].state[held.name]) @ np.linalg.inv(held.object_in_tool)
+        kinematics = held.arm.holding(held.grasp.width)
+        outcome = arm.ik(kinematics, checker, target[None], reference, self._seeds(arm, reference))
+        where = f"step {index}: {held.name} cannot be placed with the grasp {held.grasp.describe()}"
+        release_checker = CollisionChecker(arm.open, scene_obstacles(self.scene, dict(plan.steps[index].state.poses)))
+        blocked: set[str] = {b for _a, b in outcome.collisions[0]}
+        for q_place in outcome.solutions[0]:
+            up = np.array([0.0, 0.0, params.lift_distance])
+            rise = arm.straight(kinematics, checker, q_place, up, params.straight_steps, params.resolution)
+            if rise is None:
+                continue
+            opened = release_checker.collisions(q_place)
+            if opened:
+                blocked |= {b for _a, b in opened}
+                continue
+            back = -arm.open.tool(q_place)[0, :3, 2] * params.approach_distance
+            if arm.straight(arm.open, release_checker, q_place, back, params.straight_steps, params.resolution) is None:
+                continue
+            return _Placement(q_place, rise[::-1])
+        reached = outcome.reached[0]
+        detail = f"; the gripper would hit {', '.join(sorted(blocked))}" if blocked else ""
+        return _failure(
+            "ik_unreachable",
+            where + (detail or ("" if reached else ": out of reach")),
+            step=index,
+            object=held.name,
+            arm=arm.name,
+            grasp=held.grasp.describe(),
+            reached=reached,
+            blocked_by=sorted(blocked),
+        )
+
+    def _move(self, plan: GeometricPlan, index: int, held: _Held, poses: dict[str, Pose]) -> Trajectory:
+        params, arm = self.params, held.arm
+        start = self._q[arm.name]
+        checker = self._holding_checker(plan, index, held)
+        if not checker.valid(start)[0]:
+            raise StepFailure(self._start_in_collision(index, held.name, checker, start))
+        placed = self._placement(plan, index, held, start)
+        if isinstance(placed, Failure):
+            raise StepFailure(placed)
+        up = np.array([0.0, 0.0, params.lift_distance])
+        lift = arm.straight(checker.kinematics, checker, start, up, params.straight_steps, params.resolution)
+        if lift is None:
+            message = f"step {index}: {held.name} cannot be lifted straight up"
+            raise StepFailure(_failure("no_path", message, step=index, object=held.name, arm=arm.name))
+        problems: list[Failure] = []
+        path = self._free_path(index, held.name, arm, checker, lift[-1], placed.lowering[0], problems)
+        if path is None:
+            raise StepFailure(problems[0])
+        self._q[arm.name] = placed.q
+        closed = arm.spec.gripper_closed
+        sequence = [*lift, *path[1:], *placed.lowering[1:]]
+        return self._trajectory(arm, [(q, closed) for q in sequence])
+
+    # --- release ------------------------------------------------------------------
+
+    def _release(self, index: int, held: _Held, poses: dict[str, Pose]) -> Trajectory:
+        params, arm = self.params, held.arm
+        start = self._q[arm.name]
+        checker = CollisionChecker(arm.open, scene_obstacles(self.scene, poses))
+        if not checker.valid(start)[0]:
+            raise StepFailure(self._start_in_collision(index, held.name, checker, start))
+        back = -arm.open.tool(start)[0, :3, 2] * params.approach_distance
+        retreat = arm.straight(arm.open, checker, start, back, params.straight_steps, params.resolution)
+        if retreat is None:
+            message = f"step {index}: the hand cannot retreat from {held.name}"
+            raise StepFailure(_failure("no_path", message, step=index, object=held.name, arm=arm.name))
+        self._held = None
+        self._q[arm.name] = retreat[-1]
+        opened, closed = arm.spec.gripper_open, arm.spec.gripper_closed
+        return self._trajectory(arm, [(start, closed)] + [(q, opened) for q in retreat])
+
+    # --- helpers ------------------------------------------------------------------
+
+    def _start_in_collision(self, index: int, name: str, checker: CollisionChecker, q: FloatArray) -> Failure:
+        pairs = checker.collisions(q)
+        within = bool(checker.kinematics.within_limits(q)[0])
+        what = ", ".join(f"{a}-{b}" for a, b in pairs) if pairs else "joint limits"
+        return _failure(
+            "start_in_collision",
+            f"step {index}: the arm starts in collision ({what})",
+            step=index,
+            object=name,
+            collisions=[list(p) for p in pairs],
+            within_limits=within,
+        )
+
+    def _trajectory(self, arm: Arm, waypoints: list[tuple[FloatArray, float]]) -> Trajectory:
+        """Timed waypoints: each joint at most ``velocity_scale`` of its URDF speed;
+        a gripper change takes ``gripper_time``."""
+        speed = arm.open.velocity * self.params.velocity_scale
+        names = (*arm.spec.joints, *arm.spec.gripper_joints)
+        rows, times = [], []
+        previous: tuple[FloatArray, float] | None = None
+        clock = 0.0
+        for q, grip in waypoints:
+            if previous is not None:
+                moved = float(np.max(np.abs(q - previous[0]) / speed))
+                changed = self.params.gripper_time if grip != previous[1] else 0.0
+                if moved < 1e-9 and not changed:
+                    continue
+                clock += max(moved, changed)
+            rows.append(tuple(float(v) for v in q) + (float(grip),) * len(arm.spec.gripper_joints))
+            times.append(clock)
+            previous = (q, grip)
+        return Trajectory(names, tuple(rows), tuple(times))
+
+
+def plan_state_before(plan: GeometricPlan, index: int) -> Any:
+    """The poses before step ``index``."""
+    return plan.initial.poses if index == 0 else plan.steps[index - 1].state.poses
+
+
+def plan_pose(plan: GeometricPlan, index: int, name: str) -> Pose:
+    """The pose of ``name`` before step ``index``."""
+    return plan_state_before(plan, index)[name]  # type: ignore[no-any-return]
+
+
+def _later_moves(plan: GeometricPlan, index: int, name: str) -> list[int]:
+    """The move steps of ``name`` after the grasp at ``index``, up to its release."""
+    moves = []
+    for later in range(index + 1, len(plan.steps)):
+        step = plan.steps[later]
+        kind = step.primitive.kind
+        args = step.action.args
+        if kind is PrimitiveKind.NONE or step.primitive.object_arg >= len(args) or args[step.primitive.object_arg] != name:
+            continue
+        if kind is PrimitiveKind.MOVE:
+            moves.append(later)
+        elif kind is PrimitiveKind.RELEASE:
+            break
+    return moves
+
+
+def _gripper_links(arm: Arm) -> set[str]:
+    model = arm.open.model
+    links = {model.joints[j].child for j in arm.spec.gripper_joints}
+    links |= {model.joints[j].parent for j in arm.spec.gripper_joints}
+    return links | {arm.spec.tool_link}
+
+
+def _overlaps(a: Obstacle, b: Obstacle) -> bool:
+    import fcl
+
+    def solid(o: Obstacle) -> fcl.CollisionObject:
+        geometry = fcl.Box(*o.dims) if o.kind == "box" else fcl.Cylinder(*o.dims)
+        return fcl.CollisionObject(geometry, fcl.Transform(o.centre[:3, :3], o.centre[:3, 3]))
+
+    return bool(fcl.collide(solid(a), solid(b), fcl.CollisionRequest(), fcl.CollisionResult()))
+
+
+_PRIORITY = {"no_path": 0, "ik_unreachable": 1, "start_in_collision": 2}
+
+
+def _most_telling(problems: list[Failure]) -> Failure:
+    """The failure that got furthest: a missing path, then a placement that is
+    blocked, then a grasp out of reach, then a start in collision."""
+    assert problems, "a step fails for at least one reason"
+
+    def rank(failure: Failure) -> tuple[int, int]:
+        return _PRIORITY.get(failure.reason, 3), -int(failure.details.get("step", 0))
+
+    return min(problems, key=rank)

@@ -1,0 +1,126 @@
+"""Joint-space path planning with an OMPL geometric planner and the batched collision checker.
+
+OMPL checks edges through a :class:`ompl.base.MotionValidator` subclass that
+interpolates the whole edge at the configured resolution and checks all its
+states in one vectorised call.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tampkit.errors import InputError
+from tampkit_plugins.ompl.collision import CollisionChecker, interpolate
+from tampkit_plugins.ompl.robot_model import FloatArray
+
+GEOMETRIC_PLANNERS = (
+    "RRTConnect",
+    "RRT",
+    "RRTstar",
+    "InformedRRTstar",
+    "SORRTstar",
+    "AORRTC",
+    "PRM",
+    "PRMstar",
+    "BITstar",
+    "FMT",
+    "BFMT",
+    "KPIECE1",
+    "BKPIECE1",
+    "LBKPIECE1",
+)
+
+
+def check_planner_name(name: str) -> None:
+    """Raise :class:`InputError` unless ``name`` is an OMPL geometric planner this plugin drives."""
+    if name not in GEOMETRIC_PLANNERS:
+        raise InputError(f"motion.params.planner={name!r}: choose one of {', '.join(GEOMETRIC_PLANNERS)}")
+
+
+@dataclass(frozen=True)
+class PathResult:
+    """A collision-free joint-space path (K, n), or ``None`` with OMPL's status."""
+
+    path: FloatArray | None
+    status: str
+    seconds: float
+
+
+def _values(state: object, dof: int) -> FloatArray:
+    return np.array([state[i] for i in range(dof)])  # type: ignore[index]
+
+
+class JointSpacePlanner:
+    """Plans between two configurations of one arm within its joint limits."""
+
+    def __init__(self, lower: FloatArray, upper: FloatArray, planner: str, planner_range: float) -> None:
+        check_planner_name(planner)
+        self.lower, self.upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+        self.planner = planner
+        self.planner_range = planner_range
+
+    def plan(
+        self,
+        checker: CollisionChecker,
+        start: FloatArray,
+        goal: FloatArray,
+        *,
+        time_limit: float,
+        simplify_time: float,
+        resolution: float,
+    ) -> PathResult:
+        """A path from ``start`` to ``goal``; both must be valid. A free straight
+        segment is returned as it is, without calling OMPL."""
+        import time
+
+        from ompl import base as ob
+        from ompl import geometric as og
+
+        started = time.perf_counter()
+        if checker.motion_valid(start, goal, resolution):
+            return PathResult(np.array([start, goal]), "direct", time.perf_counter() - started)
+        dof = len(start)
+        space = ob.RealVectorStateSpace(dof)
+        bounds = ob.RealVectorBounds(dof)
+        for i in range(dof):
+            bounds.setLow(i, float(self.lower[i]))
+            bounds.setHigh(i, float(self.upper[i]))
+        space.setBounds(bounds)
+        setup = og.SimpleSetup(space)
+        setup.setStateValidityChecker(lambda state: bool(checker.valid(_values(state, dof))[0]))
+        info = setup.getSpaceInformation()
+
+        class EdgeValidator(ob.MotionValidator):  # type: ignore[misc]
+            """Checks a whole edge in one batch."""
+
+            def checkMotion(self, a: object, b: object) -> bool:  # noqa: N802 (OMPL's name)
+                return bool(checker.motion_valid(_values(a, dof), _values(b, dof), resolution))
+
+        validator = EdgeValidator(info)
+        info.setMotionValidator(validator)
+        start_state, goal_state = space.allocState(), space.allocState()
+        for i in range(dof):
+            start_state[i], goal_state[i] = float(start[i]), float(goal[i])
+        setup.setStartAndGoalStates(start_state, goal_state)
+        planner = getattr(og, self.planner)(info)
+        if self.planner_range > 0 and hasattr(planner, "setRange"):
+            planner.setRange(self.planner_range)
+        setup.setPlanner(planner)
+        status = setup.solve(time_limit)
+        if not setup.haveExactSolutionPath():
+            return PathResult(None, status.asString(), time.perf_counter() - started)
+        if simplify_time > 0:
+            setup.simplifySolution(simplify_time)
+        solution = setup.getSolutionPath()
+        path = np.array([_values(solution.getState(i), dof) for i in range(solution.getStateCount())])
+        path[0], path[-1] = start, goal
+        del validator
+        return PathResult(path, status.asString(), time.perf_counter() - started)
+
+
+def densify(path: FloatArray, resolution: float) -> FloatArray:
+    """The path with its segments interpolated at ``resolution`` (for checking, not output)."""
+    pieces = [interpolate(a, b, resolution)[:-1] for a, b in zip(path[:-1], path[1:], strict=True)]
+    return np.vstack([*pieces, path[-1:]])
