@@ -42,30 +42,30 @@ class ContactWatch:
         self._world = world
         self._distance = distance
         self._static = static_names
-        self._ids = {name: key for key, name in world.names.items()}
 
     def touching(self, name: str) -> set[str]:
         """The names of every body in contact with the body ``name`` now."""
-        key = self._ids[name]
+        body = self._world.component(name)
+        names = self._world.names
         found = set()
         for contact in self._world.scene.get_contacts():
-            a, b = (body.entity.per_scene_id for body in contact.bodies)
-            if key in (a, b) and min(p.separation for p in contact.points) < self._distance:
-                found.add(self._world.names[b if a == key else a])
+            a, b = contact.bodies
+            if (a is body or b is body) and min(p.separation for p in contact.points) < self._distance:
+                found.add(names[b if a is body else a])
         return found
 
     def unplanned(self, rules: ContactRules) -> Contact | None:
         """The deepest contact that ``rules`` do not allow, if any."""
         world = self._world
-        watched = world.robot_ids | ({self._ids[rules.held]} if rules.held is not None else set())
+        robot, names = world.robot_links, world.names
+        held = world.component(rules.held) if rules.held is not None else None
         worst: Contact | None = None
         for contact in world.scene.get_contacts():
-            a, b = (body.entity.per_scene_id for body in contact.bodies)
-            if a not in watched and b not in watched:
+            a, b = contact.bodies
+            a_robot, b_robot = a in robot, b in robot
+            if a_robot == b_robot and held is not a and held is not b:
                 continue
-            if a in world.robot_ids and b in world.robot_ids:
-                continue
-            name_a, name_b = world.names[a], world.names[b]
+            name_a, name_b = names[a], names[b]
             if rules.permits(name_a, name_b) or self._mounted_on_static(a, b, name_a, name_b):
                 continue
             separation = min(p.separation for p in contact.points)
@@ -75,6 +75,6 @@ class ContactWatch:
                 worst = Contact(name_a, name_b, max(0.0, -float(separation)))
         return worst
 
-    def _mounted_on_static(self, a: int, b: int, name_a: str, name_b: str) -> bool:
-        mounted = self._world.mounted_ids
+    def _mounted_on_static(self, a: object, b: object, name_a: str, name_b: str) -> bool:
+        mounted = self._world.mounted
         return (a in mounted and name_b in self._static) or (b in mounted and name_a in self._static)

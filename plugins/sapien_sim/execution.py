@@ -77,12 +77,10 @@ class Execution:
         self.fixed = fixed
         self.params = params
         self.deadline = deadline
-        static = frozenset(name for name in world.names.values() if name not in world.bodies) - {
-            world.names[i] for i in world.robot_ids
-        }
+        self.robot_links = frozenset(world.names[link] for link in world.robot_links)
+        static = frozenset(world.names.values()) - set(world.bodies) - self.robot_links
         self.watch = ContactWatch(world, params.contact_distance, static)
         self.recorder = TrackRecorder(world, fixed)
-        self.robot_links = frozenset(world.names[i] for i in world.robot_ids)
         self.time = 0.0
         self.ticks = 0
         self.track_every = max(1, round(params.track_interval / params.timestep))
@@ -265,7 +263,7 @@ class Execution:
             self.time += self.params.timestep
             if self.ticks % self.track_every == 0:
                 self.recorder.sample(self.time)
-            contact = self.watch.unplanned(rules)
+            contact = self.watch.unplanned(rules) if self.ticks % self.params.contact_every == 0 else None
             if contact is not None:
                 return self._fail(
                     "unplanned_contact",

@@ -29,7 +29,7 @@ class SapienParams:
     when its up axis leans more than ``max_tilt`` radians from the planned
     one, and fell when it ends more than ``fall_drop`` below its planned
     height. Contacts count when the bodies are closer than
-    ``contact_distance`` and push on each other. Releases and the start
+    ``contact_distance``; they are looked at every ``contact_every`` steps. Releases and the start
     settle for ``settle_min_seconds`` to ``settle_max_seconds``, until every
     object is slower than ``rest_speed`` (m/s). Tracks sample every
     ``track_interval`` seconds; ``hold_seconds`` lets the arm converge at the
@@ -53,6 +53,7 @@ class SapienParams:
     max_tilt: float = 0.35
     fall_drop: float = 0.03
     contact_distance: float = 0.001
+    contact_every: int = 2
     settle_min_seconds: float = 0.5
     settle_max_seconds: float = 2.0
     rest_speed: float = 0.005

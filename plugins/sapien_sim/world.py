@@ -39,15 +39,16 @@ def from_sapien(pose: sapien.Pose) -> Pose:
 @dataclass
 class World:
     """A built physics scene: the SAPIEN scene, the dynamic bodies by object
-    name, the robot (``None`` without one) and the name of every body by its
-    entity's id, for naming contacts."""
+    name, the robot (``None`` without one), and the name of every body keyed
+    by its physics component (SAPIEN hands back the same Python objects in
+    contacts, so identity lookups name them)."""
 
     scene: sapien.Scene
     bodies: dict[str, physx.PhysxRigidDynamicComponent]
     robot: physx.PhysxArticulation | None
-    names: dict[int, str]
-    robot_ids: frozenset[int]
-    mounted_ids: frozenset[int]
+    names: dict[physx.PhysxRigidBaseComponent, str]
+    robot_links: frozenset[physx.PhysxRigidBaseComponent]
+    mounted: frozenset[physx.PhysxRigidBaseComponent]
     """Robot links rigidly fixed to the world (the root and what is welded to it)."""
 
     def step(self) -> None:
@@ -57,6 +58,10 @@ class World:
     def state(self, static: GeometricState) -> GeometricState:
         """The current poses of the dynamic bodies over the given poses of the others."""
         return static.with_poses({name: from_sapien(body.entity_pose) for name, body in self.bodies.items()})
+
+    def component(self, name: str) -> physx.PhysxRigidBaseComponent:
+        """The physics component of the body called ``name``."""
+        return next(c for c, n in self.names.items() if n == name)
 
 
 def _configure_physx(params: SapienParams) -> None:
@@ -94,13 +99,8 @@ def _robot_mounted_links(robot: physx.PhysxArticulation) -> list[physx.PhysxArti
     """The root link and every link joined to it by fixed joints only."""
     mounted = [robot.root]
     for link in robot.links:
-        joint = link.joint
-        parent = joint.parent_link
-        if (
-            parent is not None
-            and joint.type == "fixed"
-            and any(parent is m or parent.entity.per_scene_id == m.entity.per_scene_id for m in mounted)
-        ):
+        parent = link.joint.parent_link
+        if parent is not None and link.joint.type == "fixed" and any(parent is m for m in mounted):
             mounted.append(link)
     return mounted
 
@@ -114,7 +114,9 @@ def build_world(scene_spec: Scene, robot_spec: RobotSpec | None, params: SapienP
     scene.set_timestep(params.timestep)
     material = scene.create_physical_material(params.friction, params.friction, 0.0)
     ground = scene.add_ground(0.0, render=False, material=material)
-    names = {ground.per_scene_id: GROUND}
+    names: dict[physx.PhysxRigidBaseComponent, str] = {
+        ground.find_component_by_type(physx.PhysxRigidStaticComponent): GROUND
+    }
     bodies: dict[str, physx.PhysxRigidDynamicComponent] = {}
     for obj in scene_spec.objects:
         parts = object_parts(obj, walls=params.cup_walls, wall=params.cup_wall, nest_offset=params.nest_offset)
@@ -122,18 +124,19 @@ def build_world(scene_spec: Scene, robot_spec: RobotSpec | None, params: SapienP
         _add_parts(builder, parts, material, _CUP_DENSITY if obj.movable and obj.shape == "cup" else _SOLID_DENSITY)
         builder.set_initial_pose(to_sapien(scene_spec.initial[obj.name]))
         entity = builder.build(name=obj.name) if obj.movable else builder.build_static(name=obj.name)
-        names[entity.per_scene_id] = obj.name
+        component = entity.find_component_by_type(physx.PhysxRigidBaseComponent)
+        names[component] = obj.name
         if obj.movable:
-            bodies[obj.name] = entity.find_component_by_type(physx.PhysxRigidDynamicComponent)
+            bodies[obj.name] = component
     robot = None
-    robot_ids: frozenset[int] = frozenset()
-    mounted_ids: frozenset[int] = frozenset()
+    links: list[physx.PhysxArticulationLinkComponent] = []
+    mounted: list[physx.PhysxArticulationLinkComponent] = []
     if robot_spec is not None:
         robot = load_articulation(scene, robot_spec.urdf)
         robot.set_root_pose(to_sapien(robot_spec.base))
-        for link in robot.links:
+        links = list(robot.links)
+        for link in links:
             link.disable_gravity = True
-            names[link.entity.per_scene_id] = f"{robot_spec.name}/{link.name}"
-        robot_ids = frozenset(link.entity.per_scene_id for link in robot.links)
-        mounted_ids = frozenset(link.entity.per_scene_id for link in _robot_mounted_links(robot))
-    return World(scene, bodies, robot, names, robot_ids, mounted_ids)
+            names[link] = f"{robot_spec.name}/{link.name}"
+        mounted = _robot_mounted_links(robot)
+    return World(scene, bodies, robot, names, frozenset(links), frozenset(mounted))
