@@ -1,0 +1,80 @@
+"""What every report needs: the paper's scene, the components, literals from text, JSON output."""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+
+from tampkit import resources
+from tampkit.assembly import build_component
+from tampkit.components import ComponentContext, ComponentKind, GeometryOptimiser, PredicateModel
+from tampkit.errors import InputError
+from tampkit.loading import scene_from_config
+from tampkit.model import Atom, Literal, Scene
+from tampkit.plugins import PluginHost
+
+PAPER_CUP_NAMES = ("cup", "cup2", "cup3", "cup4")
+"""The paper's names for the cups (its Tables 1 and 2 say ``cup`` for the first)."""
+
+_LITERAL = re.compile(r"\(\s*not\s*\(([^()]*)\)\s*\)|\(([^()]*)\)")
+
+
+def paper_scene(scene_name: str, cups: int) -> Scene:
+    """A bundled scene with its first ``cups`` cups renamed as in the paper."""
+    path = resources.config_dir() / "scene" / f"{scene_name}.yaml"
+    if not path.exists():
+        raise InputError(f"report.scene={scene_name!r}: no such bundled scene")
+    node: dict[str, Any] = OmegaConf.to_container(OmegaConf.load(path), resolve=True)  # type: ignore[assignment]
+    cup_names = [n for n, o in node["objects"].items() if o["type"] == "cup"]
+    if cups > len(cup_names):
+        raise InputError(f"report: scene {scene_name!r} has {len(cup_names)} cups, {cups} needed")
+    renamed = dict(zip(cup_names, PAPER_CUP_NAMES, strict=False))
+    objects = {}
+    for name, spec in node["objects"].items():
+        if name in cup_names and renamed.get(name) not in PAPER_CUP_NAMES[:cups]:
+            continue
+        pose = {"orientation": [1.0, 0.0, 0.0, 0.0], **spec.get("pose", {})}
+        objects[renamed.get(name, name)] = {"shape": "box", "movable": False, "properties": [], **spec, "pose": pose}
+    return scene_from_config({**node, "objects": objects, "cups": None})
+
+
+def components(cfg: DictConfig, scene: Scene) -> tuple[PredicateModel, GeometryOptimiser]:
+    """The predicate model and geometry optimiser the config names."""
+    host = PluginHost.load()
+    context = ComponentContext(params={}, scene=scene, robot=None, seed=int(cfg.seed))
+    built = []
+    for kind in (ComponentKind.PREDICATE_MODEL, ComponentKind.GEOMETRY_OPTIMISER):
+        node = cfg[kind.value]
+        params = OmegaConf.to_container(node.params, resolve=True)
+        assert isinstance(params, dict)
+        built.append(build_component(host.registry, kind, node.name, params, context))
+    return built[0], built[1]  # type: ignore[return-value]
+
+
+def parse_literals(text: str, where: str) -> tuple[Literal, ...]:
+    """The literals of a conjunction such as ``(and (above cup tray) (not (touching cup cup2)))``."""
+    body = text.strip()
+    if body.startswith("(and"):
+        body = body[len("(and") : -1]
+    literals = []
+    for match in _LITERAL.finditer(body):
+        negated, plain = match.groups()
+        try:
+            literals.append(Literal(Atom.parse(negated or plain), negated is None))
+        except ValueError as error:
+            raise InputError(f"{where}: {error}") from None
+    if not literals:
+        raise InputError(f"{where}: no literals in {text!r}")
+    return tuple(literals)
+
+
+def write_json(path: Path, data: Mapping[str, Any]) -> Path:
+    """Write ``data`` as indented JSON."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(data, indent=2) + "\n")
+    return path

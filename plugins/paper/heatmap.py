@@ -1,0 +1,63 @@
+"""``report=heatmap``: Figure 3 style maps of ``Pr(S|G)`` for a cup placed over an x-y grid."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from omegaconf import DictConfig
+from tampkit_plugins.paper.common import components, paper_scene, parse_literals, write_json
+from tampkit_plugins.paper.drawing import draw_heatmap
+
+from tampkit.features import pair_features
+from tampkit.model import Pose
+
+
+def run(cfg: DictConfig, output_dir: Path) -> dict[str, Any]:
+    """One PNG per configured conjunction; writes ``heatmap.json`` listing them."""
+    report = cfg.report
+    scene = paper_scene(report.scene, int(report.cups))
+    model, _ = components(cfg, scene)
+    state = scene.initial.with_poses({n: Pose(tuple(p)) for n, p in report.poses.items()})
+    objects = {o.name: o for o in scene.objects}
+    moving = objects[report.cup]
+    support = objects[report.over]
+    sx, sy, sz = support.size
+    cx, cy, cz = state[support.name].position
+    margin = float(report.margin)
+    xs = np.linspace(cx - sx / 2 - margin, cx + sx / 2 + margin, int(report.resolution))
+    ys = np.linspace(cy - sy / 2 - margin, cy + sy / 2 + margin, int(report.resolution))
+    grid_x, grid_y = np.meshgrid(xs, ys)
+    positions = np.column_stack([grid_x.ravel(), grid_y.ravel(), np.full(grid_x.size, cz + sz + float(report.height))])
+    files = {}
+    for label, conjunction in report.maps.items():
+        literals = parse_literals(conjunction, f"report.maps.{label}")
+        log_total = np.zeros(len(positions))
+        for literal in literals:
+            a, b = literal.atom.args
+            pos_a = positions if a == moving.name else np.array(state[a].position)
+            pos_b = positions if b == moving.name else np.array(state[b].position)
+            features = pair_features(
+                np.array(objects[a].size),
+                pos_a,
+                np.array(state[a].orientation),
+                np.array(objects[b].size),
+                pos_b,
+                np.array(state[b].orientation),
+            )
+            evaluation = model.evaluate(literal.atom.predicate, features)
+            log_total += evaluation.log_p if literal.positive else evaluation.log_not_p
+        probabilities = np.exp(log_total).reshape(grid_x.shape)
+        path = draw_heatmap(
+            scene,
+            state,
+            (xs, ys, probabilities),
+            f"({label}) {conjunction}, {moving.name} {report.height} m above the {support.name}",
+            output_dir / f"heatmap_{label}.png",
+        )
+        files[str(label)] = {"goal": conjunction, "file": path.name, "max": float(probabilities.max())}
+        print(f"({label}) {conjunction}: max {probabilities.max():.3f} -> {path}")
+    result = {"height": float(report.height), "maps": files}
+    write_json(output_dir / "heatmap.json", result)
+    return result
