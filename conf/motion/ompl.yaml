@@ -1,2 +1,12 @@
+# The OMPL motion planner (plugins/ompl): see tampkit_plugins.ompl.params.OmplParams.
+# Any OMPL geometric planner by name: RRTConnect, RRT, RRTstar, PRM, BITstar, ...
 name: ompl
-params: {}
+params:
+  planner: RRTConnect
+  time_limit: 1.0        # seconds per free motion
+  simplify_time: 0.02    # seconds of path shortcutting per motion
+  resolution: 0.02       # radians between collision checks along an edge
+  top_grasp_yaws: [0.0, 90.0, 45.0, 135.0]
+  side_grasps: true
+  approach_distance: 0.08
+  lift_distance: 0.08

@@ -7,10 +7,11 @@ are imported when a planner is built.
 
 from __future__ import annotations
 
+from tampkit_plugins.ompl.params import OmplParams
+
 from tampkit import hookimpl
 from tampkit.components import ComponentContext, ComponentKind
 from tampkit.registry import ComponentRegistry
-from tampkit_plugins.ompl.params import OmplParams
 
 
 def build(context: ComponentContext) -> object:

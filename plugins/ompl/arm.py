@@ -7,13 +7,13 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from tampkit.robot import ArmSpec
 from tampkit_plugins.ompl.collision import CollisionChecker
 from tampkit_plugins.ompl.ik import solve_ik
 from tampkit_plugins.ompl.kinematics import ArmKinematics
 from tampkit_plugins.ompl.planning import densify
 from tampkit_plugins.ompl.robot_model import FloatArray, RobotModel
+
+from tampkit.robot import ArmSpec
 
 MAX_STRAIGHT_JUMP = 0.3
 """The largest joint change (rad) between two steps of a straight move: more is a branch switch."""

@@ -98,7 +98,12 @@ def adjacent_pairs(model: RobotModel) -> set[frozenset[str]]:
             ga, gb = group[a], group[b]
             if a == b:
                 continue
-            if ga == gb or parent_group.get(ga) == gb or parent_group.get(gb) == ga or (ga in parent_group and parent_group.get(ga) == parent_group.get(gb)):
+            if (
+                ga == gb
+                or parent_group.get(ga) == gb
+                or parent_group.get(gb) == ga
+                or (ga in parent_group and parent_group.get(ga) == parent_group.get(gb))
+            ):
                 pairs.add(frozenset((a, b)))
     return pairs
 

@@ -26,9 +26,11 @@ class GraspCandidate:
     width: float
 
     def describe(self) -> str:
-        """A short label such as ``top yaw 90``."""
-        yaw = math.degrees(math.atan2(self.tool_in_object[1, 1], self.tool_in_object[0, 1]))
-        return f"{self.kind} {yaw:.0f}"
+        """A short label: ``top 90`` (the yaw of the tool's x axis) or ``side 180``
+        (the azimuth of the approach), in degrees in the object's frame."""
+        column = 0 if self.kind == "top" else 2
+        angle = math.degrees(math.atan2(self.tool_in_object[1, column], self.tool_in_object[0, column]))
+        return f"{self.kind} {angle:.0f}"
 
 
 def _rotation_z(angle: float) -> FloatArray:

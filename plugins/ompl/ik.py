@@ -17,7 +17,7 @@ class IkSettings:
 
     position_tolerance: float = 1e-4
     rotation_tolerance: float = 1e-3
-    iterations: int = 150
+    iterations: int = 100
     damping: float = 0.02
     max_step: float = 0.4
 

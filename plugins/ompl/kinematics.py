@@ -126,6 +126,8 @@ class ArmKinematics:
         self._index = moving
         self.tool_index = moving[self.tool_link]
         self._joint_links = [moving[model.joints[j].child] for j in self.joints]
+        self._joint_axes = np.array([model.joints[j].axis for j in self.joints])
+        self._prismatic = np.array([model.joints[j].type == "prismatic" for j in self.joints])
 
     def forward(self, q: FloatArray) -> FloatArray:
         """World transforms (N, M, 4, 4) of :attr:`moving_links` for configurations (N, n)."""
@@ -160,17 +162,20 @@ class ArmKinematics:
 
     def jacobian(self, frames: FloatArray) -> FloatArray:
         """The tool's geometric Jacobian (N, 6, n), linear rows first, from :meth:`forward`'s output."""
-        tool_position = frames[:, self.tool_index, :3, 3]
-        columns = []
-        for index, joint in zip(self._joint_links, self.joints, strict=True):
-            info = self.model.joints[joint]
-            frame = frames[:, index]
-            axis = frame[:, :3, :3] @ info.axis
-            if info.type == "prismatic":
-                columns.append(np.concatenate([axis, np.zeros_like(axis)], axis=1))
-            else:
-                columns.append(np.concatenate([np.cross(axis, tool_position - frame[:, :3, 3]), axis], axis=1))
-        return np.stack(columns, axis=2)
+        joint_frames = frames[:, self._joint_links]
+        axes = np.einsum("nkij,kj->nki", joint_frames[:, :, :3, :3], self._joint_axes)
+        lever = frames[:, self.tool_index, None, :3, 3] - joint_frames[:, :, :3, 3]
+        linear = np.stack(
+            [
+                axes[..., 1] * lever[..., 2] - axes[..., 2] * lever[..., 1],
+                axes[..., 2] * lever[..., 0] - axes[..., 0] * lever[..., 2],
+                axes[..., 0] * lever[..., 1] - axes[..., 1] * lever[..., 0],
+            ],
+            axis=-1,
+        )
+        linear = np.where(self._prismatic[None, :, None], axes, linear)
+        angular = np.where(self._prismatic[None, :, None], 0.0, axes)
+        return np.concatenate([linear, angular], axis=2).transpose(0, 2, 1)
 
     def clip(self, q: FloatArray) -> FloatArray:
         """``q`` clipped to the joint limits."""

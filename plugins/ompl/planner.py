@@ -15,10 +15,6 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
-
-from tampkit.components import ComponentContext, MotionRequest, MotionResult, StageStatus
-from tampkit.errors import InputError
-from tampkit.model import Failure, GeometricPlan, GeometricStep, Grasp, Pose, PrimitiveKind, Stage, Trajectory
 from tampkit_plugins.ompl.arm import Arm
 from tampkit_plugins.ompl.collision import CollisionChecker, HeldObject, Obstacle, object_solid, scene_obstacles
 from tampkit_plugins.ompl.grasps import GraspCandidate, side_grasps, top_grasps
@@ -26,6 +22,10 @@ from tampkit_plugins.ompl.params import OmplParams
 from tampkit_plugins.ompl.planning import JointSpacePlanner, check_planner_name
 from tampkit_plugins.ompl.robot_model import FloatArray, check_robot_spec, load_robot_model
 from tampkit_plugins.ompl.transforms import matrix_pose, pose_matrix
+
+from tampkit.components import ComponentContext, MotionRequest, MotionResult, StageStatus
+from tampkit.errors import InputError
+from tampkit.model import Failure, GeometricPlan, GeometricStep, Grasp, Pose, PrimitiveKind, Stage, Trajectory
 
 
 class StepFailure(Exception):
@@ -74,18 +74,21 @@ class OmplMotionPlanner:
         base = pose_matrix(self.robot.base)
         self.arms = []
         for spec in self.robot.arms:
-            fixed = {j: v for other in self.robot.arms if other is not spec for j, v in zip(other.joints, other.home)}
+            others = [other for other in self.robot.arms if other is not spec]
+            fixed = {j: v for other in others for j, v in zip(other.joints, other.home, strict=True)}
             self.arms.append(Arm(self.model, spec, base, {**fixed, **self.params.fixed_joints}))
         self._check_base()
         ou.setLogLevel(ou.LOG_ERROR)
-        ou.RNG.setSeed(context.seed % 2**31 + 1)
+        _seed_ompl(context.seed)
         self.rng = np.random.default_rng(context.seed)
         self.paths = JointSpacePlanner(
             self.arms[0].open.lower, self.arms[0].open.upper, self.params.planner, self.params.planner_range
         )
 
     def _check_base(self) -> None:
-        obstacles = scene_obstacles(self.scene, dict(self.scene.initial.poses), skip=[o.name for o in self.scene.movable])
+        obstacles = scene_obstacles(
+            self.scene, dict(self.scene.initial.poses), skip=[o.name for o in self.scene.movable]
+        )
         for arm in self.arms:
             blocked = CollisionChecker(arm.open, obstacles).static_collisions()
             if blocked:
@@ -126,7 +129,9 @@ class OmplMotionPlanner:
             name = step.action.args[step.primitive.object_arg]
         except IndexError:
             raise StepFailure(
-                _failure("bad_step", f"step {index} ({step.action}) has no argument {step.primitive.object_arg}", step=index)
+                _failure(
+                    "bad_step", f"step {index} ({step.action}) has no argument {step.primitive.object_arg}", step=index
+                )
             ) from None
         if kind is PrimitiveKind.GRASP:
             grasp, trajectory = self._grasp(plan, index, name, poses)
@@ -218,8 +223,14 @@ class OmplMotionPlanner:
         retreat = arm.straight(arm.open, checker, q_grasp, back, params.straight_steps, params.resolution)
         if retreat is None:
             problems.append(
-                _failure("ik_unreachable", f"step {index}: no straight approach to {name} ({grasp.describe()})",
-                         step=index, object=name, arm=arm.name, grasp=grasp.describe())
+                _failure(
+                    "ik_unreachable",
+                    f"step {index}: no straight approach to {name} ({grasp.describe()})",
+                    step=index,
+                    object=name,
+                    arm=arm.name,
+                    grasp=grasp.describe(),
+                )
             )
             return None
         object_in_tool = np.linalg.inv(tool) @ pose_matrix(plan_pose(plan, index, name))
@@ -406,6 +417,19 @@ class OmplMotionPlanner:
         return Trajectory(names, tuple(rows), tuple(times))
 
 
+_OMPL_SEED: list[int] = []
+
+
+def _seed_ompl(seed: int) -> None:
+    """Seed OMPL's generator; OMPL takes a seed only before its first random number,
+    so later planners of the same process keep the first seed."""
+    from ompl import util as ou
+
+    if not _OMPL_SEED:
+        ou.RNG.setSeed(seed % 2**31 + 1)
+        _OMPL_SEED.append(seed)
+
+
 def plan_state_before(plan: GeometricPlan, index: int) -> Any:
     """The poses before step ``index``."""
     return plan.initial.poses if index == 0 else plan.steps[index - 1].state.poses
@@ -423,7 +447,11 @@ def _later_moves(plan: GeometricPlan, index: int, name: str) -> list[int]:
         step = plan.steps[later]
         kind = step.primitive.kind
         args = step.action.args
-        if kind is PrimitiveKind.NONE or step.primitive.object_arg >= len(args) or args[step.primitive.object_arg] != name:
+        if (
+            kind is PrimitiveKind.NONE
+            or step.primitive.object_arg >= len(args)
+            or args[step.primitive.object_arg] != name
+        ):
             continue
         if kind is PrimitiveKind.MOVE:
             moves.append(later)

@@ -7,13 +7,14 @@ states in one vectorised call.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
-
-from tampkit.errors import InputError
 from tampkit_plugins.ompl.collision import CollisionChecker, interpolate
 from tampkit_plugins.ompl.robot_model import FloatArray
+
+from tampkit.errors import InputError
 
 GEOMETRIC_PLANNERS = (
     "RRTConnect",
@@ -95,7 +96,7 @@ class JointSpacePlanner:
         class EdgeValidator(ob.MotionValidator):  # type: ignore[misc]
             """Checks a whole edge in one batch."""
 
-            def checkMotion(self, a: object, b: object) -> bool:  # noqa: N802 (OMPL's name)
+            def checkMotion(self, a: object, b: object) -> bool:
                 return bool(checker.motion_valid(_values(a, dof), _values(b, dof), resolution))
 
         validator = EdgeValidator(info)
@@ -122,5 +123,5 @@ class JointSpacePlanner:
 
 def densify(path: FloatArray, resolution: float) -> FloatArray:
     """The path with its segments interpolated at ``resolution`` (for checking, not output)."""
-    pieces = [interpolate(a, b, resolution)[:-1] for a, b in zip(path[:-1], path[1:], strict=True)]
+    pieces = [interpolate(a, b, resolution)[:-1] for a, b in itertools.pairwise(path)]
     return np.vstack([*pieces, path[-1:]])

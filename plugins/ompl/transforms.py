@@ -27,4 +27,19 @@ def matrix_pose(matrix: FloatArray) -> Pose:
 def rotation_error(target: FloatArray, current: FloatArray) -> FloatArray:
     """Rotation vectors (N, 3) taking ``current`` (N, 3, 3) to ``target`` (N, 3, 3), in the world frame."""
     relative = target @ np.swapaxes(current, 1, 2)
-    return Rotation.from_matrix(relative).as_rotvec()
+    skew = 0.5 * np.stack(
+        [
+            relative[:, 2, 1] - relative[:, 1, 2],
+            relative[:, 0, 2] - relative[:, 2, 0],
+            relative[:, 1, 0] - relative[:, 0, 1],
+        ],
+        axis=1,
+    )
+    sine = np.linalg.norm(skew, axis=1)
+    cosine = 0.5 * (np.trace(relative, axis1=1, axis2=2) - 1.0)
+    angle = np.arctan2(sine, cosine)
+    out = skew * (angle / np.maximum(sine, 1e-12))[:, None]
+    near_half_turn = (sine < 1e-6) & (cosine < 0.0)
+    if near_half_turn.any():
+        out[near_half_turn] = Rotation.from_matrix(relative[near_half_turn]).as_rotvec()
+    return out
