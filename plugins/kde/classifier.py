@@ -111,7 +111,7 @@ class KdeClassifier:
                     block = augmented32[start : start + CHUNK_ROWS] @ examples.matrix32
                     log_sum[start : start + CHUNK_ROWS] = _log_sum_exp(block, normalise=False)
                 logs.append(log_sum)
-            return LogDensities(logs[0], logs[1] + self._log_count_ratio)
+            return LogDensities(logs[0], logs[1] - self._log_count_ratio)
         factor = -2.0 / self.bandwidth**2
         n_pos = self._pos.count
         log_pos, log_neg = np.empty(len(queries)), np.empty(len(queries))
@@ -125,7 +125,7 @@ class KdeClassifier:
             grad_pos[start:stop] = factor * (queries[start:stop] - weights_pos @ self._pos.points)
             grad_neg[start:stop] = factor * (queries[start:stop] - weights_neg @ self._neg.points)
         # The means of Eqs. 5-6 divide by the class sizes.
-        return LogDensities(log_pos, log_neg + self._log_count_ratio, grad_pos, grad_neg)
+        return LogDensities(log_pos, log_neg - self._log_count_ratio, grad_pos, grad_neg)
 
     def evaluate(self, features: FloatArray, *, gradient: bool = False) -> PredicateEvaluation:
         """``log Pr(C|G)``, ``log (1 - Pr(C|G))`` and optionally their gradients, for (N, D) features."""
