@@ -152,6 +152,14 @@ def load_robot_model(urdf: Path) -> RobotModel:
 
     if not urdf.is_file():
         raise InputError(f"{urdf}: the URDF does not exist")
+    from lxml import etree
+
+    try:
+        root = etree.parse(str(urdf)).getroot()
+    except etree.XMLSyntaxError as error:
+        raise InputError(f"{urdf}: not valid XML: {error}") from error
+    if root.tag != "robot":
+        raise InputError(f"{urdf}: the root element is <{root.tag}>, not <robot>")
     try:
         robot = yourdfpy.URDF.load(str(urdf), build_scene_graph=False, load_meshes=False)
     except Exception as error:
