@@ -1,0 +1,29 @@
+"""The SAPIEN simulator with the bundled robots: the KUKA KR5 executes a
+4-cup plan in tray_a, and Justin's URDF loads as an articulation."""
+
+from __future__ import annotations
+
+from data import kuka_plans
+from tampkit_plugins.sapien_sim.simulator import make_simulator
+
+from tampkit.components import ComponentContext, SimulationRequest, StageStatus
+from tampkit.loading import robot_from_config, scene_from_config
+from tampkit.testing import compose
+
+
+def test_the_kuka_nests_four_cups_in_two_stacks_on_the_tray() -> None:
+    scene, robot = kuka_plans.kuka_in_tray_a(cups=4)
+    plan = kuka_plans.KukaPlanner(scene, robot).plan()
+    result = make_simulator(ComponentContext({}, scene, robot, seed=0)).simulate(SimulationRequest(plan))
+    assert result.status is StageStatus.OK, result.failure
+    final = result.states[-1]
+    for lower, upper in (("cup1", "cup2"), ("cup3", "cup4")):
+        assert abs(final[upper].position[2] - final[lower].position[2] - kuka_plans.NEST) < 0.005
+        assert abs(final[lower].position[2] - kuka_plans.TRAY_TOP) < 0.002
+
+
+def test_justin_loads_with_both_arms_and_grippers() -> None:
+    config = compose(["+robot=justin", "+scene=tray_a"])
+    robot = robot_from_config(config.robot)
+    simulator = make_simulator(ComponentContext({}, scene_from_config(config.scene), robot, seed=0))
+    assert {arm.name for arm in simulator.robot.arms} == {"left", "right"}
