@@ -100,7 +100,7 @@ def test_home_points_the_kuka_tool_down() -> None:
 
 @pytest.mark.parametrize("scene_name", ["tray_a", "saucer"])
 def test_every_cup_and_tray_place_is_reachable_from_above(scene_name: str) -> None:
-    scene, spec = load(scene_name, "kuka")
+    scene, _spec = load(scene_name, "kuka")
     kinematics, arm_spec = _arm()
     checker = CollisionChecker(
         kinematics, scene_obstacles(scene, dict(scene.initial.poses), skip=[c.name for c in scene.movable])
@@ -128,7 +128,7 @@ def test_ik_reports_an_unreachable_target() -> None:
 def test_a_urdf_that_does_not_parse_names_the_file(tmp_path: Path) -> None:
     broken = tmp_path / "broken.urdf"
     broken.write_text("<robot name='x'><link name='a'>")
-    with pytest.raises(InputError, match="broken.urdf"):
+    with pytest.raises(InputError, match=r"broken\.urdf"):
         load_robot_model(broken)
 
 

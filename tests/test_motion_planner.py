@@ -1,0 +1,163 @@
+"""The ``ompl`` motion planner on hand-made geometric plans with the KUKA."""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import asdict, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from tampkit_plugins.ompl import build
+from tampkit_plugins.ompl.collision import CollisionChecker, scene_obstacles
+from tampkit_plugins.ompl.params import OmplParams
+from tampkit_plugins.ompl.planning import densify
+
+from tampkit import testing
+from tampkit.components import ComponentContext, ComponentKind, MotionRequest, StageStatus
+from tampkit.errors import InputError
+from tampkit.model import GeometricState, Pose, Scene, WorldObject
+
+sys.path.insert(0, str(Path(__file__).with_name("data")))
+from motion_plans import load, pick_and_place, saucer_plan, tray_plan
+
+
+def _planner(scene: Scene, robot: Any, **params: Any) -> Any:
+    return build(ComponentContext({**asdict(OmplParams()), **params}, scene, robot, 0))
+
+
+def _with_obstacle(
+    scene: Scene, name: str, position: tuple[float, float, float], size: tuple[float, float, float]
+) -> Scene:
+    obstacle = WorldObject(name, "obstacle", size)
+    return replace(scene, objects=(*scene.objects, obstacle), initial=scene.initial.with_poses({name: Pose(position)}))
+
+
+@pytest.fixture(scope="module")
+def tray_result() -> Any:
+    scene, robot = load("tray_a")
+    plan = tray_plan(scene)
+    return scene, robot, plan, _planner(scene, robot).plan(MotionRequest(plan))
+
+
+def test_the_ompl_planner_is_registered_by_its_entry_point() -> None:
+    spec = testing.plugin_host().registry.get(ComponentKind.MOTION_PLANNER, "ompl")
+    assert spec.params is OmplParams
+
+
+def test_a_four_cup_plan_gets_grasps_and_continuous_trajectories(tray_result: Any) -> None:
+    _scene, robot, plan, result = tray_result
+    assert result.status is StageStatus.OK, result.failure
+    arm = robot.arms[0]
+    steps = result.plan.steps
+    assert len(steps) == len(plan.steps) == 12
+    np.testing.assert_allclose(steps[0].trajectory.waypoints[0][:6], arm.home)
+    previous = None
+    for step in steps:
+        trajectory = step.trajectory
+        assert trajectory.joint_names == (*arm.joints, *arm.gripper_joints)
+        assert all(b > a for a, b in zip(trajectory.times, trajectory.times[1:], strict=False))
+        assert step.grasp is not None and step.grasp.object == step.action.args[0]
+        if previous is not None:
+            np.testing.assert_allclose(trajectory.waypoints[0][:6], previous[:6], atol=1e-9)
+        previous = trajectory.waypoints[-1]
+    grasp = steps[0].trajectory.waypoints[-1]
+    assert grasp[6:] == (arm.gripper_closed, arm.gripper_closed)
+    # a top grasp holds the cup below the tool, 3 cm under its rim
+    assert steps[0].grasp.object_in_tool.position[2] == pytest.approx(0.07, abs=1e-3)
+
+
+def test_the_trajectories_are_collision_free(tray_result: Any) -> None:
+    scene, _robot, plan, result = tray_result
+    planner = _planner(scene, _robot)
+    arm = planner.arms[0]
+    poses = dict(plan.initial.poses)
+    for step in result.plan.steps:
+        if step.primitive.kind.value == "grasp":
+            path = np.array(step.trajectory.waypoints)[:-1, :6]  # before the fingers close
+            checker = CollisionChecker(arm.open, scene_obstacles(scene, poses))
+            assert checker.valid(densify(path, 0.02)).all()
+        poses = dict(step.state.poses)
+
+
+def test_two_cups_very_close_on_the_saucer_make_the_second_placement_fail() -> None:
+    """The paper's example, with its robot program's one grasp (fingers closing along the line of the cups)."""
+    scene, robot = load("saucer")
+    planner = _planner(scene, robot, top_grasp_yaws=[0.0], side_grasps=False)
+    result = planner.plan(MotionRequest(saucer_plan(scene, gap=0.005)))
+    assert result.status is StageStatus.FAILED
+    failure = result.failure
+    assert failure.reason == "ik_unreachable"
+    assert failure.details["step"] == 4 and failure.details["object"] == "cup2"
+    assert failure.details["blocked_by"] == ["cup1"]
+    assert "gripper would hit cup1" in failure.message
+    apart = planner.plan(MotionRequest(saucer_plan(scene, gap=0.06)))
+    assert apart.status is StageStatus.OK, apart.failure
+
+
+def test_with_more_grasps_the_close_cups_are_placed_with_a_turned_grasp() -> None:
+    scene, robot = load("saucer")
+    result = _planner(scene, robot).plan(MotionRequest(saucer_plan(scene, gap=0.005)))
+    assert result.status is StageStatus.OK, result.failure
+    held = result.plan.steps[4].grasp.object_in_tool.orientation
+    assert abs(held[0]) < 0.99  # not the yaw-0 grasp
+
+
+def test_a_start_in_collision_is_reported() -> None:
+    scene, robot = load("tray_a")
+    tool_at_home = (-0.07, 0.0, 1.28)
+    blocked = _with_obstacle(scene, "lamp", tool_at_home, (0.1, 0.1, 0.1))
+    result = _planner(blocked, robot).plan(MotionRequest(tray_plan(blocked, cups=1)))
+    assert result.failure.reason == "start_in_collision"
+    assert result.failure.details["step"] == 0
+    assert any("lamp" in pair for pair in result.failure.details["collisions"])
+
+
+def test_a_place_out_of_reach_is_ik_unreachable() -> None:
+    scene, robot = load("tray_a")
+    plan = pick_and_place(scene, {"cup1": Pose((0.6, 0.0, 0.72))}, support="table")
+    result = _planner(scene, robot).plan(MotionRequest(plan))
+    assert result.failure.reason == "ik_unreachable"
+    assert result.failure.details == {**result.failure.details, "step": 1, "object": "cup1", "reached": False}
+
+
+def _walled() -> tuple[Scene, Any, Any]:
+    scene, robot = load("tray_a")
+    walled = _with_obstacle(scene, "wall", (0.05, 0.12, 0.72), (0.3, 0.04, 0.24))
+    plan = pick_and_place(walled, {"cup3": Pose((0.05, -0.05, 0.74))})
+    return walled, robot, plan
+
+
+def test_no_path_in_time_is_reported() -> None:
+    scene, robot, plan = _walled()
+    result = _planner(scene, robot, time_limit=1e-4).plan(MotionRequest(plan))
+    assert result.failure.reason == "no_path"
+    assert result.failure.details["step"] == 1 and result.failure.details["object"] == "cup3"
+
+
+@pytest.mark.parametrize("name", ["RRTConnect", "PRM", "KPIECE1"])
+def test_planners_by_name_find_a_path_around_a_wall(name: str) -> None:
+    scene, robot, plan = _walled()
+    result = _planner(scene, robot, planner=name, time_limit=2.0).plan(MotionRequest(plan))
+    assert result.status is StageStatus.OK, result.failure
+
+
+def test_an_unknown_planner_is_bad_input() -> None:
+    scene, robot = load("tray_a")
+    with pytest.raises(InputError, match="motion.params.planner='Dijkstra'"):
+        _planner(scene, robot, planner="Dijkstra")
+
+
+def test_justin_places_a_cup_on_the_tray() -> None:
+    scene, robot = load("tray_a", "justin")
+    plan = pick_and_place(scene, {"cup3": Pose((0.05, 0.05, 0.74))})
+    result = _planner(scene, robot).plan(MotionRequest(plan))
+    assert result.status is StageStatus.OK, result.failure
+    assert result.plan.steps[0].trajectory.joint_names[0] in ("left_arm1", "right_arm1")
+
+
+def test_state_poses_are_untouched(tray_result: Any) -> None:
+    _scene, _robot, plan, result = tray_result
+    assert [s.state for s in result.plan.steps] == [s.state for s in plan.steps]
+    assert isinstance(result.plan.initial, GeometricState)
