@@ -1,0 +1,54 @@
+"""The config parameters of the symbolic planners (cheap to import: no planner libraries)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+BINARY_FACTS = ["--invariant-generation-max-candidates", "0"]
+"""Translator options that keep facts binary: without them a negated goal such as
+"no cup touching the table" is multiplied out over mutex groups, which needs tens
+of GB at 8 cups (see the api-notes)."""
+
+
+def _cups_primitives() -> dict[str, Any]:
+    return {name: {"kind": "move", "object_arg": 0} for name in ("move", "stack", "putdown", "clear")}
+
+
+@dataclass
+class PlannerParams:
+    """What both planners share.
+
+    ``time_limit`` (seconds) and ``memory_limit_mb`` bound every planner
+    process; ``learned_predicates`` are the predicates the geometry realises;
+    ``primitives`` is the domain's primitives map (the config interpolates
+    ``${domain.primitives}``): its ``move`` entries say which argument of an
+    action schema is the object it places. ``domain`` (``${domain.pddl}``),
+    when set, is checked against the scene's objects and goal when the planner
+    is built, so that a bad domain or goal stops a run before it starts.
+    """
+
+    domain: str = ""
+    time_limit: float = 30.0
+    memory_limit_mb: int = 4096
+    translate_options: list[str] = field(default_factory=lambda: list(BINARY_FACTS))
+    learned_predicates: list[str] = field(default_factory=lambda: ["above", "touching"])
+    action_costs: dict[str, int] = field(default_factory=lambda: {"stack": 2})
+    primitives: dict[str, Any] = field(default_factory=_cups_primitives)
+
+
+@dataclass
+class FastDownwardParams(PlannerParams):
+    """Fast Downward's search configuration: the paper's greedy search with the
+    FF heuristic, ties broken by plan cost so that the cheaper placements come first."""
+
+    search: str = "eager(tiebreaking([ff(),g()]))"
+
+
+@dataclass
+class SymkParams(PlannerParams):
+    """SymK's top-k search: each planner process enumerates up to
+    ``number_of_plans`` plans with distinct action multisets, cheapest first."""
+
+    number_of_plans: int = 16
+    search: str = "symk_bd(plan_selection=unordered(num_plans={number_of_plans},dump_plans=true))"
