@@ -145,7 +145,7 @@ def test_planners_by_name_find_a_path_around_a_wall(name: str) -> None:
 
 def test_an_unknown_planner_is_bad_input() -> None:
     scene, robot = load("tray_a")
-    with pytest.raises(InputError, match="motion.params.planner='Dijkstra'"):
+    with pytest.raises(InputError, match=r"motion\.params\.planner=.Dijkstra."):
         _planner(scene, robot, planner="Dijkstra")
 
 
