@@ -1,0 +1,80 @@
+"""The bfgs optimiser against the real KDE model, scipy and FCL."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from omegaconf import OmegaConf
+from tampkit_plugins.bfgs.optimiser import BfgsOptimiser
+from tampkit_plugins.bfgs.params import BfgsParams
+from tampkit_plugins.kde import build
+from tampkit_plugins.kde.labelling import Body, above, touching
+from tampkit_plugins.paper.common import paper_scene, parse_literals
+
+from tampkit import resources
+from tampkit.components import ComponentContext, GeometryRequest, PredicateModel, StageStatus
+from tampkit.model import Atom, GeometricState, Literal
+
+
+@pytest.fixture(scope="module")
+def model() -> PredicateModel:
+    params = OmegaConf.to_container(OmegaConf.load(resources.config_dir() / "predicates" / "kde.yaml").params)
+    scene = paper_scene("tray_a", 3)
+    return build(ComponentContext(params=params, scene=scene, robot=None, seed=0))  # type: ignore[arg-type]
+
+
+def _request(model: PredicateModel, goal: str, cups: int, **kwargs: object) -> GeometryRequest:
+    scene = paper_scene("tray_a", cups)
+    literals = parse_literals(goal, "test")
+    place = tuple(sorted({a for lit in literals for a in lit.atom.args if a.startswith("cup")}))
+    fixed = GeometricState({n: p for n, p in scene.initial.poses.items() if n not in place})
+    return GeometryRequest(scene, model, place, fixed, literals, **kwargs)  # type: ignore[arg-type]
+
+
+def test_cups_on_the_tray_apart_meet_the_papers_probability_and_the_labelling_rule(model: PredicateModel) -> None:
+    goal = "(above cup tray) (touching cup tray) (above cup2 tray) (touching cup2 tray) (not (touching cup cup2))"
+    request = _request(model, goal, 2, seed=3)
+    result = BfgsOptimiser(BfgsParams()).solve(request)
+    assert result.status is StageStatus.OK and result.poses is not None
+    assert result.probability >= 0.977
+    scene = request.scene
+    body = {
+        n: Body.of(scene.object(n), result.poses.get(n, request.fixed.poses.get(n))) for n in ("cup", "cup2", "tray")
+    }
+    assert above(body["cup"], body["tray"]) and above(body["cup2"], body["tray"])
+    assert not touching(body["cup"], body["cup2"])
+
+
+def test_a_mask_moves_the_next_solution_away(model: PredicateModel) -> None:
+    optimiser = BfgsOptimiser(BfgsParams())
+    first = optimiser.solve(_request(model, "(above cup tray) (touching cup tray)", 1, seed=0))
+    assert first.poses is not None
+    again = optimiser.solve(
+        _request(model, "(above cup tray) (touching cup tray)", 1, seed=0, avoid=(GeometricState(first.poses),))
+    )
+    assert again.status is StageStatus.OK and again.poses is not None
+    (x0, y0, _), (x1, y1, _) = first.poses["cup"].position, again.poses["cup"].position
+    assert math.hypot(x1 - x0, y1 - y0) > 0.04
+
+
+@pytest.mark.parametrize(
+    ("literals", "reason"),
+    [
+        ((Literal(Atom("above", ("cup", "cup"))),), "self_relation"),
+        ((Literal(Atom("above", ("cup", "tray"))), Literal(Atom("above", ("cup", "tray")), False)), "contradiction"),
+    ],
+)
+def test_unsatisfiable_requests_end_as_no_geometry(model: PredicateModel, literals: tuple, reason: str) -> None:
+    request = _request(model, "(above cup tray)", 1)
+    request = GeometryRequest(request.scene, model, ("cup",), request.fixed, literals)
+    result = BfgsOptimiser(BfgsParams()).solve(request)
+    assert result.status is StageStatus.FAILED and result.failure is not None
+    assert result.failure.reason == "no_geometry" and result.failure.details["reason"] == reason
+
+
+def test_a_goal_the_model_cannot_meet_fails_after_the_restart_budget(model: PredicateModel) -> None:
+    request = _request(model, "(above cup tray) (touching cup table)", 1, seed=1)
+    result = BfgsOptimiser(BfgsParams(restarts=3)).solve(request)
+    assert result.status is StageStatus.FAILED and result.failure is not None
+    assert result.failure.reason == "no_geometry" and result.failure.details["restarts"] == 3
