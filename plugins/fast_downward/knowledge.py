@@ -16,9 +16,9 @@ placed there) is turned into knowledge, in this order:
   to rest on are marked ``(blocks obstacle surface)`` in the initial state, so
   the next plan clears them first;
 * otherwise the failed placement itself, the learned atoms of the placed
-  objects in that state (or the literals the geometry names in
-  ``details["literals"]``), may not all hold at the end of a plan, whichever
-  other objects are moved.
+  objects in that state, may not all hold at the end of a plan, whichever
+  other objects are moved (so "four cups on the tray" is ruled out however
+  the cups got there).
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from tampkit.model import Atom, Failure, Literal, Stage, SymbolicPlan, SymbolicState
+from tampkit.model import Atom, Failure, Stage, SymbolicPlan, SymbolicState
 
 BLOCKS = "blocks"
 MOVABLE = "movable"
@@ -146,7 +146,7 @@ def learn(
         if new_blocks:
             blocked |= new_blocks
             continue
-        patterns.append(_failure_pattern(failure, plan.states[state], objects, learned))
+        patterns.append(Pattern(involving(plan.states[state].atoms, objects, learned)))
     return Knowledge(tuple(patterns), frozenset(blocked))
 
 
@@ -174,23 +174,3 @@ def _supports(state: SymbolicState, objects: frozenset[str], movable: set[str]) 
         for a in state.atoms
         if a.predicate == "touching" and a.args[0] in objects and a.args[1] not in objects | movable
     }
-
-
-def _failure_pattern(
-    failure: Failure, state: SymbolicState, objects: frozenset[str], learned: Sequence[str]
-) -> Pattern:
-    literals = failure.details.get("literals")
-    if isinstance(literals, list | tuple) and literals:
-        parsed = [_literal(str(text)) for text in literals]
-        return Pattern(
-            frozenset(lit.atom for lit in parsed if lit.positive),
-            frozenset(lit.atom for lit in parsed if not lit.positive),
-        )
-    return Pattern(involving(state.atoms, objects, learned))
-
-
-def _literal(text: str) -> Literal:
-    stripped = text.strip()
-    if stripped.startswith("(not"):
-        return Literal(Atom.parse(stripped.removeprefix("(not").strip()[:-1]), positive=False)
-    return Literal(Atom.parse(stripped))

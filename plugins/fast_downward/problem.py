@@ -62,7 +62,9 @@ class DomainCache:
 
 def _parse_domain(path: Path) -> Problem:
     try:
-        return PDDLReader(environment()).parse_problem(str(path))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", DeprecationWarning)
+            return PDDLReader(environment()).parse_problem(str(path))
     except ParseBaseException as error:
         raise InputError(f"{path}:{error.lineno}: malformed PDDL domain: {error.msg} (column {error.col})") from None
     except (SyntaxError, UPException, KeyError, ValueError) as error:

@@ -1,0 +1,228 @@
+"""The ``fast_downward`` symbolic planner against the real Fast Downward."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from omegaconf import OmegaConf
+from tampkit_plugins.fast_downward.params import FastDownwardParams
+from tampkit_plugins.fast_downward.planner import FastDownwardPlanner
+
+from tampkit import resources
+from tampkit.components import StageStatus, SymbolicPlanRequest, SymbolicProblem
+from tampkit.config import SceneConfig
+from tampkit.errors import InputError
+from tampkit.loading import scene_from_config
+from tampkit.model import Atom, Failure, Stage, SymbolicPlan, SymbolicState
+from tampkit.timing import Deadline
+
+DOMAIN = resources.config_dir() / "domain" / "cups.pddl"
+NO_CUP_ON_TABLE = "(forall (?c - cup) (not (touching ?c table)))"
+HAND_EMPTY = "(forall (?x) (not (holds ?x)))"
+
+
+def problem(
+    cups: int, goal: str, *, extra: dict[str, str] | None = None, atoms: tuple[str, ...] = ()
+) -> SymbolicProblem:
+    """``cups`` stackable cups on the table beside a tray."""
+    names = [f"cup{i}" for i in range(1, cups + 1)]
+    objects = {"table": "table", "tray": "tray", **dict.fromkeys(names, "cup"), **(extra or {})}
+    initial = ["(handempty)", *(f"(touching {c} table)" for c in names), *(f"(stackable {c})" for c in names)]
+    return SymbolicProblem(DOMAIN, objects, SymbolicState.of([*initial, *atoms]), goal)
+
+
+def scene_problem(scene: str) -> SymbolicProblem:
+    """The problem of a bundled scene, every cup on the table."""
+    path = resources.config_dir() / "scene" / f"{scene}.yaml"
+    node = OmegaConf.merge(OmegaConf.structured(SceneConfig), OmegaConf.load(path))
+    loaded = scene_from_config(OmegaConf.to_container(node))  # type: ignore[arg-type]
+    cups = [o.name for o in loaded.objects if o.type == "cup"]
+    initial = ["(handempty)", *(f"(touching {c} table)" for c in cups), *(f"(stackable {c})" for c in cups)]
+    return SymbolicProblem(DOMAIN, {o.name: o.type for o in loaded.objects}, SymbolicState.of(initial), loaded.goal)
+
+
+@pytest.fixture(scope="module")
+def planner() -> FastDownwardPlanner:
+    return FastDownwardPlanner(FastDownwardParams())
+
+
+def solve(planner: FastDownwardPlanner, prob: SymbolicProblem, *previous: SymbolicPlan) -> SymbolicPlan:
+    result = planner.plan(SymbolicPlanRequest(prob, tuple(previous)))
+    assert result.status is StageStatus.OK, result.failure
+    assert result.plan is not None
+    return result.plan
+
+
+def moves(plan: SymbolicPlan) -> list[str]:
+    return [str(a) for a in plan.actions if a.name not in ("grasp", "release")]
+
+
+def final(plan: SymbolicPlan) -> set[str]:
+    return set(plan.states[-1].to_list())
+
+
+@pytest.mark.parametrize("cups", [1, 2, 3, 4])
+def test_cups_onto_the_tray_one_by_one(planner: FastDownwardPlanner, cups: int) -> None:
+    plan = solve(planner, problem(cups, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})"))
+    assert sorted(moves(plan)) == [f"(move cup{i} tray)" for i in range(1, cups + 1)]
+    assert len(plan.states) == len(plan.actions) + 1
+    assert plan.states[0] == problem(cups, "(handempty)").initial
+    for i in range(1, cups + 1):
+        assert {f"(above cup{i} tray)", f"(touching cup{i} tray)"} <= final(plan)
+        assert f"(touching cup{i} table)" not in final(plan)
+    assert "(handempty)" in final(plan)
+
+
+def test_saucer_example_and_its_nested_alternative(planner: FastDownwardPlanner) -> None:
+    prob = scene_problem("saucer")
+    first = solve(planner, prob)
+    assert sorted(moves(first)) == ["(move cup1 saucer)", "(move cup2 saucer)"]
+    second = solve(planner, prob, first)
+    assert any(m.startswith("(stack") for m in moves(second))
+    nested = final(second)
+    assert {"(above cup1 saucer)", "(above cup2 saucer)"} <= nested
+    lower, upper = ("cup1", "cup2") if "(above cup2 cup1)" in nested else ("cup2", "cup1")
+    assert {f"(touching {lower} {upper})", f"(touching {upper} {lower})", f"(touching {lower} saucer)"} <= nested
+    assert f"(touching {upper} saucer)" not in nested
+
+
+def test_nesting_makes_the_upper_cup_above_all_below(planner: FastDownwardPlanner) -> None:
+    goal = "(and (above cup3 cup2) (above cup2 cup1) (touching cup1 tray) (handempty))"
+    plan = solve(planner, problem(3, goal))
+    state = final(plan)
+    assert {"(above cup3 cup1)", "(above cup3 tray)", "(above cup2 tray)"} <= state
+    assert {"(touching cup3 cup2)", "(touching cup2 cup3)", "(touching cup2 cup1)", "(touching cup1 cup2)"} <= state
+    assert not {"(touching cup3 cup1)", "(touching cup2 tray)", "(touching cup3 tray)"} & state
+
+
+@pytest.mark.parametrize(
+    "goal",
+    [
+        f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})",
+        "(and (forall (?x) (imply (cup ?x) (and (above ?x tray) (touching ?x tray)))) (forall (?x) (not (holds ?x))))",
+        "(and (exists (?c - cup) (above ?c tray)) (not (exists (?x - thing) (holds ?x))))",
+    ],
+)
+def test_quantified_goals(planner: FastDownwardPlanner, goal: str) -> None:
+    plan = solve(planner, problem(2, goal))
+    assert "(handempty)" in final(plan)
+    assert any(f"(above cup{i} tray)" in final(plan) for i in (1, 2))
+
+
+def test_every_cup_touching_the_tray_rules_out_nesting(planner: FastDownwardPlanner) -> None:
+    prob = problem(2, "(forall (?x) (imply (cup ?x) (and (above ?x tray) (touching ?x tray))))")
+    first = solve(planner, prob)
+    result = planner.plan(SymbolicPlanRequest(prob, (first,)))
+    assert result.status is StageStatus.FAILED and result.failure is not None
+    assert result.failure.reason == "exhausted"
+
+
+def test_backtracking_gives_new_placements_until_none_is_left(planner: FastDownwardPlanner) -> None:
+    prob = problem(2, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")
+    plans: list[SymbolicPlan] = []
+    while True:
+        result = planner.plan(SymbolicPlanRequest(prob, tuple(plans)))
+        if result.status is not StageStatus.OK:
+            break
+        assert result.plan is not None
+        plans.append(result.plan)
+    assert result.failure is not None and result.failure.reason == "exhausted"
+    assert not any(m.startswith("(stack") for m in moves(plans[0]))
+    assert any(m.startswith("(stack") for m in moves(plans[1]))
+    finals = [frozenset(p.states[-1].restricted_to(["above", "touching"]).atoms) for p in plans]
+    # Both cups on the tray, cup2 in cup1, cup1 in cup2: every final placement once.
+    assert len(plans) == len(set(finals)) == 3
+
+
+def test_geometry_failure_rules_out_the_failed_placement(planner: FastDownwardPlanner) -> None:
+    prob = problem(3, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")
+    first = solve(planner, prob)
+    failure = Failure(
+        Stage.GEOMETRY, "no_geometry", "no room", {"state": len(first.states) - 1, "objects": ["cup1", "cup2", "cup3"]}
+    )
+    result = planner.plan(SymbolicPlanRequest(prob, (first,), (failure,)))
+    assert result.plan is not None
+    state = final(result.plan)
+    assert not all(f"(touching cup{i} tray)" in state for i in (1, 2, 3))
+    assert any(m.startswith("(stack") for m in moves(result.plan))
+
+
+def test_a_movable_obstacle_blocking_the_tray_is_cleared_after_a_failure() -> None:
+    """The paper's Section 6 open problem, solved through feedback."""
+    planner = FastDownwardPlanner(FastDownwardParams(), movable=frozenset({"box", "cup1", "cup2"}))
+    prob = problem(2, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})", extra={"box": "obstacle"})
+    first = solve(planner, prob)
+    assert not any("box" in m for m in moves(first))
+    details = {"state": len(first.states) - 1, "objects": ["cup1", "cup2"]}
+    failure = Failure(Stage.GEOMETRY, "no_geometry", "no room", details)
+    second = planner.plan(SymbolicPlanRequest(prob, (first,), (failure,))).plan
+    assert second is not None
+    names = [str(a) for a in second.actions]
+    assert names[:3] == ["(pick box)", "(clear box table)", "(drop box)"]
+    assert sorted(m for m in moves(second) if "box" not in m) == ["(move cup1 tray)", "(move cup2 tray)"]
+    assert Atom("blocks", ("box", "tray")) in second.states[0]
+
+
+def test_an_unsolvable_goal_is_a_typed_no_plan(planner: FastDownwardPlanner) -> None:
+    result = planner.plan(SymbolicPlanRequest(problem(1, "(above cup1 table)")))
+    assert result.status is StageStatus.FAILED and result.failure is not None
+    assert result.failure.reason == "unsolvable" and result.failure.stage is Stage.SYMBOLIC
+
+
+def test_no_time_left_is_a_timeout(planner: FastDownwardPlanner) -> None:
+    result = planner.plan(SymbolicPlanRequest(problem(1, NO_CUP_ON_TABLE), deadline=Deadline.after(0)))
+    assert result.status is StageStatus.TIMEOUT and result.failure is not None
+    assert result.failure.reason == "time_limit"
+
+
+def test_the_memory_bound_is_a_typed_failure() -> None:
+    planner = FastDownwardPlanner(FastDownwardParams(memory_limit_mb=45))
+    result = planner.plan(SymbolicPlanRequest(problem(16, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")))
+    assert result.status is StageStatus.FAILED and result.failure is not None
+    assert result.failure.reason == "memory_limit"
+
+
+def test_no_files_are_left_in_the_working_directory(
+    planner: FastDownwardPlanner, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    solve(planner, problem(2, NO_CUP_ON_TABLE))
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("goal", "culprit"),
+    [
+        ("(and (abov cup1 tray)", "never closed"),
+        ("(abov cup1 tray)", "'abov'"),
+        ("(above cup9 tray)", "'cup9'"),
+        ("(forall (?x - mug) (above ?x tray))", "'mug'"),
+        ("(above cup1)", "2 argument"),
+    ],
+)
+def test_a_bad_goal_is_an_input_error_naming_the_culprit(planner: FastDownwardPlanner, goal: str, culprit: str) -> None:
+    with pytest.raises(InputError, match="goal") as error:
+        planner.plan(SymbolicPlanRequest(problem(1, goal)))
+    assert culprit in str(error.value)
+
+
+def test_bad_initial_atoms_and_types_are_input_errors(planner: FastDownwardPlanner) -> None:
+    with pytest.raises(InputError, match="'near'"):
+        planner.plan(SymbolicPlanRequest(problem(1, NO_CUP_ON_TABLE, atoms=("(near cup1 tray)",))))
+    with pytest.raises(InputError, match="'ghost'"):
+        planner.plan(SymbolicPlanRequest(problem(1, NO_CUP_ON_TABLE, atoms=("(touching cup1 ghost)",))))
+    with pytest.raises(InputError, match="'plate'"):
+        planner.plan(SymbolicPlanRequest(problem(1, NO_CUP_ON_TABLE, extra={"plate1": "plate"})))
+
+
+def test_a_malformed_domain_is_an_input_error_with_file_and_line(planner: FastDownwardPlanner, tmp_path: Path) -> None:
+    text = DOMAIN.read_text().replace("(:action release", "(:actoin release")
+    broken = tmp_path / "broken.pddl"
+    broken.write_text(text)
+    line = text[: text.index("(:actoin")].count("\n") + 1
+    prob = SymbolicProblem(broken, problem(1, "").objects, problem(1, "").initial, NO_CUP_ON_TABLE)
+    with pytest.raises(InputError, match=r"broken\.pddl:\d+") as error:
+        planner.plan(SymbolicPlanRequest(prob))
+    reported = int(str(error.value).split("broken.pddl:")[1].split(":")[0])
+    assert abs(reported - line) <= 1
