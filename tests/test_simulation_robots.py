@@ -1,12 +1,17 @@
-"""The SAPIEN simulator with the bundled robots: the KUKA KR5 executes a
-4-cup plan in tray_a, and Justin's URDF loads as an articulation."""
+"""The SAPIEN simulator with the bundled robots: the KUKA KR5 executes 4-cup
+plans in tray_a (hand-made, and planned by the ompl plugin), and Justin's URDF
+loads as an articulation."""
 
 from __future__ import annotations
 
-from data import kuka_plans
+from dataclasses import asdict
+
+from data import kuka_plans, motion_plans
+from tampkit_plugins.ompl import build as build_motion_planner
+from tampkit_plugins.ompl.params import OmplParams
 from tampkit_plugins.sapien_sim.simulator import make_simulator
 
-from tampkit.components import ComponentContext, SimulationRequest, StageStatus
+from tampkit.components import ComponentContext, MotionRequest, SimulationRequest, StageStatus
 from tampkit.loading import robot_from_config, scene_from_config
 from tampkit.testing import compose
 
@@ -27,3 +32,16 @@ def test_justin_loads_with_both_arms_and_grippers() -> None:
     robot = robot_from_config(config.robot)
     simulator = make_simulator(ComponentContext({}, scene_from_config(config.scene), robot, seed=0))
     assert {arm.name for arm in simulator.robot.arms} == {"left", "right"}
+
+
+def test_trajectories_of_the_ompl_planner_that_drive_the_gripper_execute_cleanly() -> None:
+    scene, robot = motion_plans.load("tray_a", overrides=["scene.cups=2"])
+    planner = build_motion_planner(ComponentContext(asdict(OmplParams()), scene, robot, seed=0))
+    motion = planner.plan(MotionRequest(motion_plans.tray_plan(scene, cups=2)))
+    assert motion.status is StageStatus.OK, motion.failure
+    assert set(robot.arms[0].gripper_joints) <= set(motion.plan.steps[0].trajectory.joint_names)
+    result = make_simulator(ComponentContext({}, scene, robot, seed=0)).simulate(SimulationRequest(motion.plan))
+    assert result.status is StageStatus.OK, result.failure
+    for name in ("cup1", "cup2"):
+        planned, simulated = motion.plan.steps[-1].state[name].position, result.states[-1][name].position
+        assert max(abs(a - b) for a, b in zip(planned, simulated, strict=True)) < 0.02

@@ -91,9 +91,9 @@ class ArmControl:
         self._joints = {j.name: j for j in articulation.active_joints}
         self._index = {j.name: i for i, j in enumerate(articulation.active_joints)}
         self._links = {link.name: link for link in articulation.links}
-        gripper = {name for arm in spec.arms for name in arm.gripper_joints}
+        self.gripper_joints = frozenset(name for arm in spec.arms for name in arm.gripper_joints)
         for name, joint in self._joints.items():
-            if name in gripper:
+            if name in self.gripper_joints:
                 joint.set_drive_property(_GRIPPER_STIFFNESS, _GRIPPER_DAMPING, params.gripper_force, "force")
             else:
                 joint.set_drive_property(params.arm_stiffness, params.arm_damping, 1.0e6, "force")

@@ -8,6 +8,11 @@ Per step (``kind`` of its primitive, ``x`` its object):
   it stood on and the action's other arguments (where it is put).
 * ``release``: the gripper opens, the arm follows the (retreat) trajectory,
   and everything settles under physics.
+
+A trajectory that names the gripper's joints (as the ``ompl`` planner's do)
+opens and closes the gripper itself; the gripper is driven separately only
+when it does not. Gripper joints are never held to their trajectory values
+(fingers stop on the object), only the arm's joints are.
 * ``none``: everything settles.
 
 Without a robot or trajectories the objects are moved alone: a grasped
@@ -141,10 +146,11 @@ class Execution:
         failure = self._follow(profile, rules)
         if failure is not None:
             return failure
-        self.control.set_gripper(arm, closed=True)
-        failure = self._advance(self.params.gripper_seconds, rules)
-        if failure is not None:
-            return failure
+        if not self._drives_gripper(profile, arm):
+            self.control.set_gripper(arm, closed=True)
+            failure = self._advance(self.params.gripper_seconds, rules)
+            if failure is not None:
+                return failure
         body = self.world.bodies[name]
         if self.params.grasp == "attach":
             in_tool = self.control.attach(arm, body)
@@ -187,18 +193,23 @@ class Execution:
             body.wake_up()
             return self._settle(_NO_CONTACTS)
         self.control.detach()
-        self.control.set_gripper(arm, closed=False)
         rules = self._robot_may_touch(name)
-        return (
-            self._advance(self.params.gripper_seconds, rules)
-            or self._follow(TrajectoryProfile(step.trajectory), rules)
-            or self._settle(rules)
-        )
+        profile = TrajectoryProfile(step.trajectory)
+        if not self._drives_gripper(profile, arm):
+            self.control.set_gripper(arm, closed=False)
+            failure = self._advance(self.params.gripper_seconds, rules)
+            if failure is not None:
+                return failure
+        return self._follow(profile, rules) or self._settle(rules)
 
     # --- physics ---------------------------------------------------------------------
 
     def _robot_may_touch(self, name: str) -> ContactRules:
         return ContactRules(None, frozenset(frozenset((link, name)) for link in self.robot_links))
+
+    @staticmethod
+    def _drives_gripper(profile: TrajectoryProfile, arm: ArmSpec) -> bool:
+        return bool(set(arm.gripper_joints) & set(profile.names))
 
     def _follow(self, profile: TrajectoryProfile, rules: ContactRules) -> Failure | None:
         """Drive the arm along the trajectory, then hold its end for a moment."""
@@ -207,7 +218,9 @@ class Execution:
         unknown = control.unknown_joints(profile.names)
         if unknown:
             return self._fail("bad_trajectory", f"the trajectory of {self.action} names unknown joints", joints=unknown)
-        gap = float(np.max(np.abs(control.positions(profile.names) - profile.start)))
+        arm_joints = [i for i, n in enumerate(profile.names) if n not in control.gripper_joints]
+        arm_names = tuple(profile.names[i] for i in arm_joints)
+        gap = float(np.max(np.abs(control.positions(arm_names) - profile.start[arm_joints]), initial=0.0))
         if gap > self.params.joint_tolerance:
             return self._fail(
                 "trajectory_gap",
@@ -220,13 +233,13 @@ class Execution:
         )
         if failure is not None:
             return failure
-        errors = np.abs(control.positions(profile.names) - profile.end)
-        worst = int(np.argmax(errors))
-        if errors[worst] > self.params.joint_tolerance:
+        errors = np.abs(control.positions(arm_names) - profile.end[arm_joints])
+        worst = int(np.argmax(errors)) if len(errors) else 0
+        if len(errors) and errors[worst] > self.params.joint_tolerance:
             return self._fail(
                 "tracking_error",
-                f"joint {profile.names[worst]} ended {errors[worst]:.3f} short of its target in {self.action}",
-                joint=profile.names[worst],
+                f"joint {arm_names[worst]} ended {errors[worst]:.3f} short of its target in {self.action}",
+                joint=arm_names[worst],
                 error=float(errors[worst]),
             )
         return None
@@ -284,7 +297,13 @@ class Execution:
         if not problems:
             return None
         first = problems[0]
-        return self._fail(first.reason, f"after {self.action}: {first.message}", **first.details)
+        touching = sorted(self.watch.touching(first.object))
+        return self._fail(
+            first.reason,
+            f"after {self.action}: {first.message}; it touches {', '.join(touching) or 'nothing'}",
+            **first.details,
+            touching=touching,
+        )
 
     def _fail(self, reason: str, message: str, **details: Any) -> Failure:
         where = f"step {self.step_index}" if self.step_index else "the initial scene"
