@@ -1,8 +1,10 @@
-"""Benchmark of the SAPIEN simulator: a 4-cup plan of the KUKA KR5 in tray_a.
+"""Benchmark of the SAPIEN simulator: 4-cup plans of the KUKA KR5 in tray_a.
 
-The plan grasps, moves and releases four cups onto the tray as two nested
-pairs (12 steps, trajectories from inverse kinematics; see
-tests/data/kuka_plans.py). It is simulated side by side, in the same run,
+Two plans of 12 steps: ``nested`` grasps, moves and releases four cups onto
+the tray as two nested pairs (trajectories from inverse kinematics; see
+tests/data/kuka_plans.py); ``ompl`` puts them side by side on the tray with
+grasps and trajectories from the ompl motion planner (seed 0). Each is
+simulated side by side, in the same run,
 with tampkit's physics settings and with the settings a user would pick
 otherwise: SAPIEN's own defaults (a 10 ms step, 10/1 solver iterations) and a
 fine 1 ms step, both checking contacts every step. For each: wall time, the
@@ -21,16 +23,19 @@ import json
 import statistics
 import sys
 import time
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-from data import kuka_plans
+from data import kuka_plans, motion_plans
+from tampkit_plugins.ompl import build as build_motion_planner
+from tampkit_plugins.ompl.params import OmplParams
 from tampkit_plugins.sapien_sim.simulator import make_simulator
 
-from tampkit.components import ComponentContext, SimulationRequest
+from tampkit.components import ComponentContext, MotionRequest, SimulationRequest
 
 TARGET_SECONDS = 10.0
 SETTINGS = {
@@ -73,11 +78,21 @@ def measure(scene, robot, plan, params: dict, repeats: int) -> dict:
             for c in ("cup1", "cup2", "cup3", "cup4")
         ]
         figures["worst_pose_error_m"] = round(float(max(errors)), 4)
-        figures["nest_offsets_m"] = [
-            round(final[upper].position[2] - final[lower].position[2], 4)
-            for lower, upper in (("cup1", "cup2"), ("cup3", "cup4"))
+        nested = [
+            (a, b) for a, b in (("cup1", "cup2"), ("cup3", "cup4")) if planned[b].position[2] > planned[a].position[2]
         ]
+        if nested:
+            figures["nest_offsets_m"] = [round(final[b].position[2] - final[a].position[2], 4) for a, b in nested]
     return figures
+
+
+def ompl_plan(scene, robot):
+    """The 4-cup tray plan with the ompl planner's grasps and trajectories."""
+    planner = build_motion_planner(ComponentContext(asdict(OmplParams()), scene, robot, seed=0))
+    result = planner.plan(MotionRequest(motion_plans.tray_plan(scene, cups=4)))
+    if result.plan is None:
+        raise SystemExit(f"the ompl planner failed: {result.failure}")
+    return result.plan
 
 
 def main() -> None:
@@ -85,20 +100,24 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=1, help="runs per setting (the median is reported)")
     args = parser.parse_args()
     scene, robot = kuka_plans.kuka_in_tray_a(cups=4)
-    plan = kuka_plans.KukaPlanner(scene, robot).plan()
-    results = {}
-    for name, params in SETTINGS.items():
-        results[name] = measure(scene, robot, plan, params, args.repeats)
-        print(f"{name:16s} {json.dumps(results[name])}")
-    ours = results["tampkit"]
+    plans = {"nested": kuka_plans.KukaPlanner(scene, robot).plan(), "ompl": ompl_plan(scene, robot)}
+    results: dict[str, dict] = {}
+    for plan_name, plan in plans.items():
+        results[plan_name] = {}
+        for name, params in SETTINGS.items():
+            results[plan_name][name] = measure(scene, robot, plan, params, args.repeats)
+            print(f"{plan_name:7s} {name:16s} {json.dumps(results[plan_name][name])}")
+    ours = [results[p]["tampkit"] for p in plans]
     summary = {
         "benchmark": "simulation",
-        "plan": f"kuka tray_a, 4 cups, {len(plan.steps)} steps",
+        "plans": "kuka tray_a, 4 cups, 12 steps: nested (two stacks, IK) and ompl (side by side)",
         "target_s": TARGET_SECONDS,
-        "tampkit_s": ours["wall_s"],
-        "meets_target": ours["status"] == "ok" and ours["wall_s"] <= TARGET_SECONDS,
-        "speedup_vs_fine_step": round(results["fine_step"]["wall_s"] / ours["wall_s"], 2),
-        "settings": results,
+        "tampkit_s": {p: results[p]["tampkit"]["wall_s"] for p in plans},
+        "meets_target": all(r["status"] == "ok" and r["wall_s"] <= TARGET_SECONDS for r in ours),
+        "speedup_vs_fine_step": {
+            p: round(results[p]["fine_step"]["wall_s"] / results[p]["tampkit"]["wall_s"], 2) for p in plans
+        },
+        "results": results,
     }
     print(json.dumps(summary))
 

@@ -145,10 +145,6 @@ class ArmControl:
         """The tool link's pose in the world."""
         return self._links[arm.tool_link].entity_pose
 
-    def tool_link(self, arm: ArmSpec) -> physx.PhysxArticulationLinkComponent:
-        """The arm's tool link."""
-        return self._links[arm.tool_link]
-
     def attach(self, arm: ArmSpec, body: physx.PhysxRigidDynamicComponent) -> sapien.Pose:
         """Hold ``body`` where it is relative to the tool with a stiff 6-D spring;
         returns the object's pose in the tool frame."""

@@ -28,6 +28,7 @@ class ContactRules:
     allowed: frozenset[frozenset[str]]
 
     def permits(self, first: str, second: str) -> bool:
+        """Whether the bodies ``first`` and ``second`` may touch."""
         return frozenset((first, second)) in self.allowed
 
 

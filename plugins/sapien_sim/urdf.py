@@ -11,6 +11,9 @@ import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import sapien
+import sapien.physx as physx
+
 from tampkit.errors import InputError
 
 
@@ -40,12 +43,12 @@ def stripped_urdf(path: Path) -> str:
     return ET.tostring(root, encoding="unicode")
 
 
-def load_articulation(scene: object, path: Path, *, fix_root: bool = True) -> object:
-    """Load the URDF at ``path`` into ``scene`` (a ``sapien.Scene``) without its visuals."""
+def load_articulation(scene: sapien.Scene, path: Path, *, fix_root: bool = True) -> physx.PhysxArticulation:
+    """Load the URDF at ``path`` into ``scene`` without its visuals."""
     with tempfile.TemporaryDirectory(prefix="tampkit-urdf-") as folder:
         copy = Path(folder) / path.name
         copy.write_text(stripped_urdf(path))
-        loader = scene.create_urdf_loader()  # type: ignore[attr-defined]
+        loader = scene.create_urdf_loader()
         loader.fix_root_link = fix_root
         articulation = loader.load(str(copy))
     if articulation is None:
