@@ -4,12 +4,13 @@ Two plans of 12 steps: ``nested`` grasps, moves and releases four cups onto
 the tray as two nested pairs (trajectories from inverse kinematics; see
 tests/data/kuka_plans.py); ``ompl`` puts them side by side on the tray with
 grasps and trajectories from the ompl motion planner (seed 0). Each is
-simulated side by side, in the same run,
-with tampkit's physics settings and with the settings a user would pick
-otherwise: SAPIEN's own defaults (a 10 ms step, 10/1 solver iterations) and a
-fine 1 ms step, both checking contacts every step. For each: wall time, the
-outcome, and how well the physics kept the plan (the nested cups' offset,
-the worst final pose error). Target (issue 7): at most 10 s on 2 cores.
+simulated side by side, in the same run, with tampkit's physics settings and
+with the settings a user would pick otherwise: SAPIEN's own defaults (a 10 ms
+step, 10/1 solver iterations) and a fine 1 ms step, both checking contacts
+every step; and tampkit's settings with a friction-only grasp. For each: wall
+time, the outcome, and how well the physics kept the plan (the nested cups'
+offset, the worst final pose error). Target (issue 7): at most 10 s on 2
+cores.
 
     .venv/bin/python benchmarks/bench_simulation.py [--repeats N]
 
@@ -40,6 +41,7 @@ from tampkit.components import ComponentContext, MotionRequest, SimulationReques
 TARGET_SECONDS = 10.0
 SETTINGS = {
     "tampkit": {},
+    "friction_grasp": {"grasp": "friction"},
     "sapien_defaults": {
         "timestep": 0.01,
         "solver_position_iterations": 10,

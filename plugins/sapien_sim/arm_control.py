@@ -100,8 +100,12 @@ class ArmControl:
         self._attachment: physx.PhysxDriveComponent | None = None
 
     def reset(self, positions: dict[str, float]) -> None:
-        """Put every arm at the given positions (home where not given), grippers open, at rest."""
+        """Put every arm at the given positions (home where not given), grippers
+        open, every other joint (a torso, say) at 0 within its limits, at rest."""
         qpos = np.asarray(self.articulation.qpos, dtype=np.float64)
+        for name, joint in self._joints.items():
+            lower, upper = joint.limits[0]
+            qpos[self._index[name]] = positions.get(name, float(np.clip(0.0, lower, upper)))
         for arm in self.spec.arms:
             for name, home in zip(arm.joints, arm.home, strict=True):
                 qpos[self._index[name]] = positions.get(name, home)

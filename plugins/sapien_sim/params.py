@@ -16,9 +16,14 @@ class SapienParams:
     Robot: arm joints follow the trajectories through PD drives
     (``arm_stiffness``, ``arm_damping``) with gravity compensated; gripper
     joints close with at most ``gripper_force`` newtons over
-    ``gripper_seconds``. ``grasp`` is ``friction`` (the fingers' friction
-    alone holds the cup) or ``attach`` (after the fingers close, a stiff
-    6-D spring joins the cup to the tool until the gripper opens).
+    ``gripper_seconds``. ``grasp`` is ``attach`` (the default: after the
+    fingers close, a stiff 6-D spring also joins the cup to the tool until
+    the gripper opens, so the release still lets the cup settle under
+    physics) or ``friction`` (the fingers' friction alone holds the cup).
+    Friction alone lets cups slip several centimetres under fast moves
+    such as the ompl planner's, which makes fingers hit lower cups when
+    nesting (see benchmarks/bench_simulation.py, setting
+    ``friction_grasp``).
 
     Cups: an open cup is a bottom plate and ``cup_walls`` tapered wall slabs
     ``cup_wall`` thick; the taper is chosen so an identical cup nests with
@@ -29,12 +34,13 @@ class SapienParams:
     when its up axis leans more than ``max_tilt`` radians from the planned
     one, and fell when it ends more than ``fall_drop`` below its planned
     height. Contacts count when the bodies are closer than
-    ``contact_distance``; they are looked at every ``contact_every`` steps. Releases and the start
-    settle for ``settle_min_seconds`` to ``settle_max_seconds``, until every
-    object is slower than ``rest_speed`` (m/s). Tracks sample every
-    ``track_interval`` seconds; ``hold_seconds`` lets the arm converge at the
-    end of each trajectory, and the arm's final joints must be within
-    ``joint_tolerance`` radians (or metres) of the trajectory's end.
+    ``contact_distance``; they are looked at every ``contact_every``
+    steps. Releases and the start settle for ``settle_min_seconds`` to
+    ``settle_max_seconds``, until every object is slower than
+    ``rest_speed`` (m/s). Tracks sample every ``track_interval`` seconds;
+    ``hold_seconds`` lets the arm converge at the end of each trajectory,
+    and the arm's final joints must be within ``joint_tolerance`` radians
+    (or metres) of the trajectory's end.
     """
 
     timestep: float = 1.0 / 240.0
