@@ -117,6 +117,16 @@ class BudgetConfig:
 
 
 @dataclass
+class ReportConfig:
+    """What the built-in reporter writes into each run's output directory."""
+
+    pictures: bool = True
+    """Top and side views of the scene before, after each placement, and at the end (PNG)."""
+    animation: bool = True
+    """A self-contained 3D animation of the plan (HTML, opens without network)."""
+
+
+@dataclass
 class TampkitConfig:
     """The whole configuration of a ``tampkit`` run."""
 
@@ -130,6 +140,7 @@ class TampkitConfig:
     simulator: ComponentConfig = field(default_factory=ComponentConfig)
     backtrack: BacktrackConfig = field(default_factory=BacktrackConfig)
     budget: BudgetConfig = field(default_factory=BudgetConfig)
+    report: ReportConfig = field(default_factory=ReportConfig)
     seed: int = 0
 
 

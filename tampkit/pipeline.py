@@ -7,11 +7,11 @@ from __future__ import annotations
 
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
-from typing import Protocol, TypeVar
+from typing import Any, Protocol, TypeVar
 
 from tampkit.components import (
     GeometryOptimiser,
@@ -97,6 +97,7 @@ class Driver:
         limits: Limits,
         seed: int,
         output_dir: Path | None = None,
+        report: Mapping[str, Any] | None = None,
     ) -> None:
         self.scene = scene
         self.robot = robot
@@ -106,6 +107,7 @@ class Driver:
         self.limits = limits
         self.seed = seed
         self.output_dir = output_dir
+        self.report = dict(report or {})
         self._clock = StageClock()
         self._attempt = (0, 0)
         self._failures: list[Failure] = []
@@ -124,6 +126,7 @@ class Driver:
                 self.limits.symbolic_backtracks,
                 self.seed,
                 self.output_dir,
+                self.report,
             )
         )
         started = time.perf_counter()
@@ -161,6 +164,7 @@ class Driver:
             times=times,
             failures=tuple(self._failures),
             components=self.components.names,
+            object_types={o.name: o.type for o in self.scene.objects},
         )
 
     # --- the algorithm -------------------------------------------------------------

@@ -112,6 +112,7 @@ class RunResult:
     times: StageTimes = field(default_factory=StageTimes)
     failures: tuple[Failure, ...] = ()
     components: Mapping[str, str] = field(default_factory=dict)
+    object_types: Mapping[str, str] = field(default_factory=dict)
 
     @property
     def reason(self) -> Failure | None:
@@ -127,6 +128,7 @@ class RunResult:
             "robot": self.robot,
             "seed": self.seed,
             "components": dict(self.components),
+            "objects": dict(self.object_types),
             "plan": _plan_to_dict(self.symbolic_plan, self.geometric_plan),
             "backtracks": {"geometric": self.geometric_backtracks, "symbolic": self.symbolic_backtracks},
             "times": self.times.to_dict(),

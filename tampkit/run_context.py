@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from tampkit.model import Scene
 from tampkit.robot import RobotSpec
@@ -13,7 +14,8 @@ from tampkit.robot import RobotSpec
 @dataclass(frozen=True)
 class RunInfo:
     """A run about to start: its scene, robot, the component chosen for each
-    kind (by name), the backtracking limits, the seed and where files go."""
+    kind (by name), the backtracking limits, the seed, where files go, and the
+    ``report`` config section (options for reporter plugins)."""
 
     scene: Scene
     robot: RobotSpec | None
@@ -22,3 +24,4 @@ class RunInfo:
     symbolic_backtracks: int
     seed: int
     output_dir: Path | None
+    report: Mapping[str, Any] = field(default_factory=dict)

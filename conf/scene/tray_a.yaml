@@ -3,7 +3,7 @@
 name: tray_a
 description: empty tray, up to four cups beside it
 cups: 4
-goal: (forall (?c - cup) (not (touching ?c table)))
+goal: (and (forall (?c - cup) (not (touching ?c table))) (forall (?c - cup) (not (holds ?c))))
 objects:
   table:
     type: table

@@ -1,0 +1,52 @@
+"""The built-in reporter: pictures and a 3D animation of every run's plan.
+
+After each run with an output directory it writes, as the ``report`` config
+section asks (``report.pictures``, ``report.animation``):
+
+* ``pictures/NN_<step>.png``: top and side views of the scene before the
+  plan, after each placement, and at the end;
+* ``plan.html``: a self-contained 3D animation of the plan (plotly, with its
+  JavaScript inlined, so it opens in a browser without network).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from tampkit import hookimpl
+
+if TYPE_CHECKING:
+    from tampkit.model import Scene
+    from tampkit.results import RunResult
+    from tampkit.run_context import RunInfo
+
+
+class Reporter:
+    """Observer that remembers the scene at run start and draws the plan at run end."""
+
+    def __init__(self) -> None:
+        self._scene: Scene | None = None
+        self._options: dict[str, object] = {}
+
+    @hookimpl
+    def tampkit_on_run_start(self, run: RunInfo) -> None:
+        self._scene = run.scene
+        self._options = dict(run.report)
+
+    @hookimpl
+    def tampkit_on_run_end(self, result: RunResult, output_dir: Path | None) -> None:
+        if output_dir is None or self._scene is None or result.geometric_plan is None:
+            return
+        if self._options.get("pictures", True):
+            from tampkit_plugins.report.pictures import draw_plan
+
+            draw_plan(self._scene, result.geometric_plan, output_dir / "pictures")
+        if self._options.get("animation", True):
+            from tampkit_plugins.report.animation import animate_plan
+
+            animate_plan(self._scene, result.geometric_plan, output_dir / "plan.html")
+
+
+reporter = Reporter()
+"""The plugin object the entry point names."""

@@ -1,0 +1,72 @@
+"""A self-contained 3D animation of a plan: one frame per step (plotly)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import plotly.graph_objects as go
+from tampkit_plugins.report.shapes import colour, footprint
+
+from tampkit.model import GeometricPlan, GeometricState, Scene, Shape, WorldObject
+
+
+def _prism(obj: WorldObject, state: GeometricState, shade: str) -> go.Mesh3d:
+    """The object as a closed prism over its footprint."""
+    pose = state[obj.name]
+    ring = footprint(obj, pose, segments=20)
+    n = len(ring)
+    z0 = pose.position[2]
+    z1 = z0 + obj.size[2]
+    xs = np.concatenate([ring[:, 0], ring[:, 0], [pose.position[0]] * 2])
+    ys = np.concatenate([ring[:, 1], ring[:, 1], [pose.position[1]] * 2])
+    zs = np.concatenate([[z0] * n, [z1] * n, [z0, z1]])
+    i, j, k = [], [], []
+    for a in range(n):
+        b = (a + 1) % n
+        i += [a, b, 2 * n, n + a]
+        j += [b, n + b, b, n + b]
+        k += [n + a, n + a, a, 2 * n + 1]
+    if obj.shape is Shape.CUP:
+        # an open cup: drop the lid triangles so the inside shows
+        keep = [t for t in range(len(i)) if t % 4 != 3]
+        i, j, k = [i[t] for t in keep], [j[t] for t in keep], [k[t] for t in keep]
+    return go.Mesh3d(x=xs, y=ys, z=zs, i=i, j=j, k=k, color=shade, flatshading=True, name=obj.name, hovertext=obj.name)
+
+
+def _meshes(scene: Scene, state: GeometricState) -> list[go.Mesh3d]:
+    meshes, cups = [], 0
+    for obj in scene.objects:
+        meshes.append(_prism(obj, state, colour(obj, cups)))
+        cups += obj.type == "cup"
+    return meshes
+
+
+def animate_plan(scene: Scene, plan: GeometricPlan, path: Path) -> Path:
+    """Write ``path``: an HTML page with the scene after every step and a slider."""
+    states = [("start", plan.initial)] + [(f"{i}: {s.action}", s.state) for i, s in enumerate(plan.steps, 1)]
+    frames = [go.Frame(data=_meshes(scene, state), name=label) for label, state in states]
+    figure = go.Figure(data=frames[0].data, frames=frames)
+    steps = [
+        {
+            "args": [[f.name], {"frame": {"duration": 0, "redraw": True}, "mode": "immediate"}],
+            "label": f.name,
+            "method": "animate",
+        }
+        for f in frames
+    ]
+    play = {
+        "args": [None, {"frame": {"duration": 700, "redraw": True}, "fromcurrent": True}],
+        "label": "play",
+        "method": "animate",
+    }
+    figure.update_layout(
+        title=f"{scene.name}: {len(plan.steps)} steps",
+        scene={"aspectmode": "data", "xaxis_title": "x (m)", "yaxis_title": "y (m)", "zaxis_title": "z (m)"},
+        sliders=[{"steps": steps, "currentvalue": {"prefix": "after step "}}],
+        updatemenus=[{"type": "buttons", "buttons": [play], "x": 0.05, "y": 0.05}],
+        showlegend=False,
+    )
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.write_html(path, include_plotlyjs=True, full_html=True)
+    return path

@@ -1,0 +1,35 @@
+"""Footprints and outlines of scene objects, shared by the pictures and the animation."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from tampkit.model import Pose, Shape, WorldObject
+
+COLOURS = {"table": "#d9d4c7", "tray": "#a0785a", "saucer": "#c9b79c", "obstacle": "#555b66"}
+CUP_COLOURS = ("#2a7ab9", "#d1495b", "#3f9e4d", "#e09f3e", "#7b4fa0", "#1b998b")
+
+
+def colour(obj: WorldObject, index: int) -> str:
+    """The colour of an object: by type, cups each their own."""
+    if obj.type == "cup":
+        return CUP_COLOURS[index % len(CUP_COLOURS)]
+    return COLOURS.get(obj.type, "#8a8a8a")
+
+
+def yaw(pose: Pose) -> float:
+    """The rotation about z of a pose (objects on the tray stay upright)."""
+    w, x, y, z = pose.orientation
+    return float(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
+
+
+def footprint(obj: WorldObject, pose: Pose, segments: int = 24) -> np.ndarray:
+    """The object's outline seen from above, as (N, 2) world x-y points."""
+    sx, sy, _ = obj.size
+    if obj.shape in (Shape.CUP, Shape.CYLINDER):
+        angles = np.linspace(0, 2 * np.pi, segments, endpoint=False)
+        local = np.stack([sx / 2 * np.cos(angles), sy / 2 * np.sin(angles)], axis=1)
+    else:
+        local = np.array([[-sx / 2, -sy / 2], [sx / 2, -sy / 2], [sx / 2, sy / 2], [-sx / 2, sy / 2]])
+    c, s = np.cos(yaw(pose)), np.sin(yaw(pose))
+    return local @ np.array([[c, s], [-s, c]]) + np.array(pose.position[:2])
