@@ -48,7 +48,9 @@ class FastDownwardParams(PlannerParams):
 @dataclass
 class SymkParams(PlannerParams):
     """SymK's top-k search: each planner process enumerates up to
-    ``number_of_plans`` plans with distinct action multisets, cheapest first."""
+    ``number_of_plans`` plans with distinct action multisets, cheapest first;
+    when none of them is new, four times as many, up to ``max_plans``."""
 
     number_of_plans: int = 16
+    max_plans: int = 256
     search: str = "symk_bd(plan_selection=unordered(num_plans={number_of_plans},dump_plans=true))"

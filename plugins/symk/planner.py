@@ -71,14 +71,19 @@ class SymkPlanner(UnifiedPlanner):
                 found = self._next(task, enumeration)
                 if found is not None:
                     return SymbolicPlanResult(StageStatus.OK, found)
-                if enumeration.status not in SOLVED or enumeration.complete:
+                if enumeration.status not in SOLVED or enumeration.complete or self._at_most(enumeration):
                     status = Status.UNSOLVABLE_PROVEN if enumeration.status in SOLVED else enumeration.status
                     return self.engine_failure(task, status, request, enumeration.log)
             if limit.expired:
                 return self.engine_failure(task, Status.TIMEOUT, request)
             wanted = self.symk_params.number_of_plans if enumeration is None else 4 * enumeration.wanted
+            wanted = min(wanted, self.symk_params.max_plans)
             enumeration = self._enumerate(task, wanted, limit.remaining())
             self._enumerations[key] = enumeration
+
+    def _at_most(self, enumeration: Enumeration) -> bool:
+        """Whether ``enumeration`` asked for the most plans allowed."""
+        return enumeration.wanted >= self.symk_params.max_plans
 
     def _enumerate(self, task: Task, wanted: int, seconds: float) -> Enumeration:
         """One SymK run for up to ``wanted`` plans."""
