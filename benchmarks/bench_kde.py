@@ -17,17 +17,17 @@ import os
 # shared two-core machine the thread hand-off costs more than the product: one thread, for both.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import json  # noqa: E402
-import math  # noqa: E402
-import statistics  # noqa: E402
-import time  # noqa: E402
+import json
+import math
+import statistics
+import time
 
-import numpy as np  # noqa: E402
-from omegaconf import OmegaConf  # noqa: E402
-from sklearn.neighbors import KernelDensity  # noqa: E402
+import numpy as np
+from omegaconf import OmegaConf
+from sklearn.neighbors import KernelDensity
 from tampkit_plugins.kde import build
 
-from tampkit import resources  # noqa: E402
+from tampkit import resources
 from tampkit.components import ComponentContext
 from tampkit.model import GeometricState, Scene
 
