@@ -2,7 +2,7 @@
 name: symk
 params:
   number_of_plans: 16
-  max_plans: 256
+  max_plans: 64
   time_limit: 30.0
   memory_limit_mb: 4096
   translate_options: [--invariant-generation-max-candidates, "0"]

@@ -52,5 +52,5 @@ class SymkParams(PlannerParams):
     when none of them is new, four times as many, up to ``max_plans``."""
 
     number_of_plans: int = 16
-    max_plans: int = 256
+    max_plans: int = 64
     search: str = "symk_bd(plan_selection=unordered(num_plans={number_of_plans},dump_plans=true))"

@@ -1,0 +1,127 @@
+"""Symbolic planning time for 1, 2, 4, 8 and 16 cups: Fast Downward (FF) against SymK (top-k).
+
+The problems come from the tray scene ``tray_a``: its tray, table and goal ("no cup
+touching the table"), with N stackable cups standing on the table. For each planner
+and N it measures, in one process with the planner already built:
+
+* ``first``: the first plan (median of the repeats), the planner's own process
+  start, translation, search, validation and the visited states included;
+* ``second``: the plan after it, which must place the cups differently
+  (symbolic backtracking), and ``second_outcome``: ``ok`` or why there is none
+  (one cup has a single placement: Fast Downward proves it ``exhausted``,
+  SymK enumerates detours until its plan or time limit);
+
+and ``process``: a whole fresh Python process that builds the planner and plans
+once (interpreter start and imports included).
+
+Targets (issue 5): ``first`` at most 1 s for 4, 8 and 16 cups. The figures are
+printed as JSON on the last line.
+
+    .venv/bin/python benchmarks/bench_symbolic.py [--repeats 3] [--cups 1 2 4 8 16]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import time
+from typing import Any
+
+from omegaconf import OmegaConf
+
+from tampkit import resources
+from tampkit.components import StageStatus, SymbolicPlanRequest, SymbolicProblem
+from tampkit.config import SceneConfig
+from tampkit.loading import scene_from_config
+from tampkit.model import SymbolicState
+
+PLANNERS = ("fast_downward", "symk")
+TARGET_SECONDS = 1.0
+
+
+def tray_problem(cups: int) -> SymbolicProblem:
+    """``tray_a`` with ``cups`` stackable cups on the table."""
+    node = OmegaConf.merge(
+        OmegaConf.structured(SceneConfig), OmegaConf.load(resources.config_dir() / "scene/tray_a.yaml")
+    )
+    scene = scene_from_config(OmegaConf.to_container(node))  # type: ignore[arg-type]
+    names = [f"cup{i}" for i in range(1, cups + 1)]
+    objects = {o.name: o.type for o in scene.objects if o.type != "cup"} | dict.fromkeys(names, "cup")
+    initial = ["(handempty)", *(f"(touching {c} table)" for c in names), *(f"(stackable {c})" for c in names)]
+    return SymbolicProblem(resources.config_dir() / "domain/cups.pddl", objects, SymbolicState.of(initial), scene.goal)
+
+
+def build(name: str) -> Any:
+    """A planner with its default parameters."""
+    if name == "fast_downward":
+        from tampkit_plugins.fast_downward.params import FastDownwardParams
+        from tampkit_plugins.fast_downward.planner import FastDownwardPlanner
+
+        return FastDownwardPlanner(FastDownwardParams())
+    from tampkit_plugins.fast_downward.params import SymkParams
+    from tampkit_plugins.symk.planner import SymkPlanner
+
+    return SymkPlanner(SymkParams())
+
+
+def timed_plans(name: str, cups: int) -> tuple[float, float, str, int]:
+    """Seconds for the first and the second plan of a fresh planner, how the
+    second call ended (``ok``, or a failure reason: for one cup no second
+    placement exists), and the first plan's length."""
+    planner = build(name)
+    problem = tray_problem(cups)
+    start = time.perf_counter()
+    first = planner.plan(SymbolicPlanRequest(problem))
+    middle = time.perf_counter()
+    if first.status is not StageStatus.OK:
+        raise SystemExit(f"{name}, {cups} cups: {first.failure}")
+    second = planner.plan(SymbolicPlanRequest(problem, (first.plan,)))
+    end = time.perf_counter()
+    outcome = "ok" if second.failure is None else second.failure.reason
+    return middle - start, end - middle, outcome, len(first.plan.actions)
+
+
+def process_seconds(name: str, cups: int) -> float:
+    """Wall-clock seconds of a fresh process that plans once."""
+    code = (
+        "import sys; sys.path.insert(0, 'benchmarks'); import bench_symbolic as b; "
+        f"p = b.build({name!r}); r = p.plan(b.SymbolicPlanRequest(b.tray_problem({cups}))); "
+        "sys.exit(0 if r.plan else 1)"
+    )
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", code], check=True)
+    return time.perf_counter() - start
+
+
+def main() -> None:
+    """Run the comparison and print the figures."""
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--cups", type=int, nargs="+", default=[1, 2, 4, 8, 16])
+    args = parser.parse_args()
+    figures: dict[str, Any] = {"unit": "seconds", "target_first": TARGET_SECONDS, "repeats": args.repeats}
+    for name in PLANNERS:
+        rows = {}
+        for cups in args.cups:
+            runs = [timed_plans(name, cups) for _ in range(args.repeats)]
+            row = {
+                "first": round(statistics.median(r[0] for r in runs), 3),
+                "second": round(statistics.median(r[1] for r in runs), 3),
+                "second_outcome": runs[0][2],
+                "actions": runs[0][3],
+                "process": round(process_seconds(name, cups), 3),
+            }
+            rows[str(cups)] = row
+            print(f"{name:14s} {cups:2d} cups: {row}", flush=True)
+        figures[name] = rows
+    figures["meets_target"] = {
+        name: all(figures[name][str(c)]["first"] <= TARGET_SECONDS for c in args.cups if c >= 4) for name in PLANNERS
+    }
+    print(json.dumps(figures))
+
+
+if __name__ == "__main__":
+    main()
