@@ -1,15 +1,23 @@
-"""Aggregating a Hydra multirun: every job's ``result.json`` into one table.
+"""Aggregating a Hydra multirun: every job's ``result.json`` into tables.
 
 Each job writes ``result.json`` into its own output directory; when the sweep
-ends, :class:`SweepSummary` globs the sweep directory and writes
-``summary.csv`` and ``summary.md`` there. A job that died without writing its
-result still gets a row (status ``missing``), so no job's outcome is lost.
+ends, :class:`SweepSummary` reads them all from the sweep directory and writes
+there, each as CSV and markdown:
+
+* ``summary``: one row per job with its overrides, status, backtracks and times;
+* ``table3``: the paper's Table 3 (backtracks, total time, outcome: ``individual``,
+  ``nested`` or ``failed``) beside the paper's own numbers and the speed-up;
+* ``table4``: the paper's Table 4 (seconds per stage) beside the paper's.
+
+A job that died without writing its result still gets a row (status
+``missing``), so no job's outcome is lost.
 """
 
 from __future__ import annotations
 
 import csv
 import json
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -18,41 +26,91 @@ from omegaconf import DictConfig, OmegaConf
 
 from tampkit.runner import RESULT_FILE
 
-COLUMNS = (
+STAGES = ("symbolic", "geometry", "motion", "simulation", "total")
+
+SUMMARY_COLUMNS = (
     "job",
     "overrides",
     "scene",
     "robot",
+    "cups",
     "seed",
     "status",
+    "outcome",
     "actions",
     "geometric_backtracks",
     "symbolic_backtracks",
-    "symbolic_s",
-    "geometry_s",
-    "motion_s",
-    "simulation_s",
-    "total_s",
+    *(f"{stage}_s" for stage in STAGES),
     "reason",
 )
+
+# Table 3 of the paper: (tray, cups) -> (geometric backtracks, symbolic backtracks, total s) per reported run.
+PAPER_TABLE3: dict[tuple[str, int], tuple[tuple[int, int, float], ...]] = {
+    ("A", 1): ((0, 0, 6.01),),
+    ("A", 2): ((0, 0, 16.33),),
+    ("A", 3): ((0, 0, 27.51),),
+    ("A", 4): ((0, 0, 46.03),),
+    ("B", 1): ((1, 0, 11.17),),
+    ("B", 2): ((0, 0, 15.27),),
+    ("B", 3): ((0, 0, 28.46),),
+    ("B", 4): ((0, 0, 49.84),),
+    ("C", 1): ((0, 0, 5.95),),
+    ("C", 2): ((1, 0, 30.67),),
+    ("C", 3): ((1, 0, 55.29),),
+    ("C", 4): ((1, 0, 91.41),),
+    ("D", 1): ((0, 0, 5.87),),
+    ("D", 2): ((2, 0, 54.39),),
+    ("D", 3): ((1, 0, 70.35),),
+    ("D", 4): ((6, 1, 246.26),),
+    ("E", 1): ((0, 0, 6.27),),
+    ("E", 2): ((1, 0, 36.35),),
+    ("E", 3): ((1, 0, 61.47),),
+    ("E", 4): ((1, 0, 124.73),),
+    ("F", 1): ((0, 0, 6.40),),
+    ("F", 2): ((2, 0, 44.37),),
+    ("F", 3): ((1, 0, 59.13),),
+    ("F", 4): ((6, 4, 528.60), (1, 0, 110.85), (1, 1, 270.08)),
+}
+
+# Table 4 of the paper: (tray, cups) -> seconds for symbolic planning, geometry generation, path planning, total.
+PAPER_TABLE4: dict[tuple[str, int], tuple[float, float, float, float]] = {
+    ("A", 1): (0.02, 3.50, 2.49, 6.01),
+    ("B", 1): (0.02, 6.20, 4.56, 11.17),
+    ("D", 1): (0.02, 3.49, 2.36, 5.87),
+    ("D", 2): (0.04, 40.09, 13.46, 54.39),
+    ("D", 4): (0.92, 210.60, 34.74, 246.26),
+}
 
 
 def _overrides(job_dir: Path) -> str:
     path = job_dir / ".hydra" / "overrides.yaml"
     if not path.exists():
         return ""
-    overrides = OmegaConf.load(path)
-    return " ".join(str(o) for o in overrides)
+    return " ".join(str(o) for o in OmegaConf.load(path))
+
+
+def outcome(result: dict[str, Any]) -> str:
+    """``failed`` unless solved; ``nested`` when the final state has a cup
+    above another cup; ``individual`` otherwise."""
+    if result["status"] != "solved" or not result["plan"]:
+        return "failed"
+    types = result.get("objects", {})
+    for atom in result["plan"]["states"][-1]:
+        words = atom.strip("()").split()
+        if words[0] == "above" and len(words) == 3 and types.get(words[1]) == types.get(words[2]) == "cup":
+            return "nested"
+    return "individual"
 
 
 def summary_row(job_dir: Path) -> dict[str, Any]:
     """One row of the summary for the job whose output directory is ``job_dir``."""
-    row: dict[str, Any] = dict.fromkeys(COLUMNS, "")
+    row: dict[str, Any] = dict.fromkeys(SUMMARY_COLUMNS, "")
     row["job"] = job_dir.name
     row["overrides"] = _overrides(job_dir)
     result_path = job_dir / RESULT_FILE
     if not result_path.exists():
         row["status"] = "missing"
+        row["outcome"] = "failed"
         row["reason"] = "the job wrote no result.json (it crashed or was killed)"
         return row
     result = json.loads(result_path.read_text())
@@ -60,12 +118,14 @@ def summary_row(job_dir: Path) -> dict[str, Any]:
     row.update(
         scene=result["scene"],
         robot=result["robot"] or "",
+        cups=sum(kind == "cup" for kind in result.get("objects", {}).values()),
         seed=result["seed"],
         status=result["status"],
+        outcome=outcome(result),
         actions=len(plan["actions"]) if plan else "",
         geometric_backtracks=backtracks["geometric"],
         symbolic_backtracks=backtracks["symbolic"],
-        **{f"{stage}_s": round(times[stage], 3) for stage in ("symbolic", "geometry", "motion", "simulation", "total")},
+        **{f"{stage}_s": round(times[stage], 3) for stage in STAGES},
     )
     if result["status"] != "solved" and result["failures"]:
         last = result["failures"][-1]
@@ -73,25 +133,89 @@ def summary_row(job_dir: Path) -> dict[str, Any]:
     return row
 
 
+def _tray(row: dict[str, Any]) -> tuple[str, int] | None:
+    scene = str(row["scene"])
+    if not scene.startswith("tray_") or not row["cups"]:
+        return None
+    return scene.removeprefix("tray_").upper(), int(row["cups"])
+
+
+def table3_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Table 3: per job on a tray scene, ours beside the paper's."""
+    table = []
+    for row in sorted(rows, key=lambda r: (str(r["robot"]), str(r["scene"]), str(r["cups"]), str(r["seed"]))):
+        key = _tray(row)
+        if key is None:
+            continue
+        paper = PAPER_TABLE3.get(key, ())
+        paper_total = min((t for _, _, t in paper), default=None)
+        total = row["total_s"]
+        table.append(
+            {
+                "robot": row["robot"],
+                "tray": key[0],
+                "cups": key[1],
+                "seed": row["seed"],
+                "geometric_backtracks": row["geometric_backtracks"],
+                "symbolic_backtracks": row["symbolic_backtracks"],
+                "total_s": total,
+                "outcome": row["outcome"],
+                "paper_backtracks": " / ".join(f"{g},{s}" for g, s, _ in paper),
+                "paper_total_s": " / ".join(f"{t:.2f}" for _, _, t in paper),
+                "speedup": round(paper_total / total, 1) if paper_total and isinstance(total, float) and total else "",
+            }
+        )
+    return table
+
+
+def table4_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Table 4: seconds per stage per job on a tray scene, with the paper's where it reported them."""
+    table = []
+    for row in table3_rows(rows):
+        source = next(
+            r
+            for r in rows
+            if _tray(r) == (row["tray"], row["cups"]) and r["seed"] == row["seed"] and r["robot"] == row["robot"]
+        )
+        paper = PAPER_TABLE4.get((row["tray"], row["cups"]))
+        entry = {k: row[k] for k in ("robot", "tray", "cups", "seed")}
+        entry.update({stage: source[f"{stage}_s"] for stage in STAGES})
+        entry["paper_symbolic"], entry["paper_geometry"], entry["paper_motion"], entry["paper_total"] = (
+            paper if paper else ("", "", "", "")
+        )
+        table.append(entry)
+    return table
+
+
+def write_table(rows: Sequence[dict[str, Any]], columns: Sequence[str], stem: Path) -> None:
+    """Write ``rows`` as ``stem.csv`` and ``stem.md``."""
+    with stem.with_suffix(".csv").open("w", newline="") as stream:
+        writer = csv.DictWriter(stream, fieldnames=list(columns))
+        writer.writeheader()
+        writer.writerows(rows)
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(str(row[c]).replace("|", "\\|") for c in columns) + " |" for row in rows]
+    stem.with_suffix(".md").write_text("\n".join(lines) + "\n")
+
+
 def summarise(sweep_dir: Path) -> list[dict[str, Any]]:
-    """Write ``summary.csv`` and ``summary.md`` for every job directory of a sweep."""
+    """Write the summary, Table 3 and Table 4 for every job directory of a sweep."""
     job_dirs = sorted(
         (p for p in sweep_dir.iterdir() if p.is_dir() and (p / ".hydra").is_dir()),
         key=lambda p: (len(p.name), p.name),
     )
     rows = [summary_row(d) for d in job_dirs]
-    with (sweep_dir / "summary.csv").open("w", newline="") as stream:
-        writer = csv.DictWriter(stream, fieldnames=COLUMNS)
-        writer.writeheader()
-        writer.writerows(rows)
-    lines = ["| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
-    lines += ["| " + " | ".join(str(row[c]).replace("|", "\\|") for c in COLUMNS) + " |" for row in rows]
-    (sweep_dir / "summary.md").write_text("\n".join(lines) + "\n")
+    write_table(rows, SUMMARY_COLUMNS, sweep_dir / "summary")
+    table3 = table3_rows(rows)
+    if table3:
+        write_table(table3, list(table3[0]), sweep_dir / "table3")
+        table4 = table4_rows(rows)
+        write_table(table4, list(table4[0]), sweep_dir / "table4")
     return rows
 
 
 class SweepSummary(Callback):
-    """Hydra callback writing the sweep's summary when a multirun ends."""
+    """Hydra callback writing the sweep's tables when a multirun ends."""
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         sweep_dir = Path(config.hydra.sweep.dir)

@@ -102,6 +102,11 @@ def test_multirun_summarises_every_job_even_when_some_crash(tmp_path):
     assert [r["geometric_backtracks"] for r in rows[::2]] == ["0", "1"]
     assert [r["symbolic_backtracks"] for r in rows[::2]] == ["1", "0"]
     assert "| job |" in (sweep / "summary.md").read_text()
+    table3 = list(csv.DictReader((sweep / "table3.csv").open()))
+    assert {(r["tray"], r["cups"], r["paper_total_s"]) for r in table3} == {("A", "2", "16.33")}
+    assert sorted(r["outcome"] for r in table3) == ["failed", "failed", "individual", "nested"]
+    table4 = list(csv.DictReader((sweep / "table4.csv").open()))
+    assert len(table4) == 4 and {"symbolic", "geometry", "motion", "simulation", "total"} <= set(table4[0])
 
 
 @pytest.mark.slow
