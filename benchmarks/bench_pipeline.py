@@ -1,0 +1,114 @@
+"""The paper's experiment (Section 5, Table 3) timed end to end, and the whole-process time.
+
+For every tray scene and cup count it runs the full pipeline (classification,
+Fast Downward, BFGS geometry, OMPL motion, SAPIEN simulation) in this process,
+as ``tampkit +robot=ROBOT +scene=tray_X scene.cups=N`` would, and prints our
+total time (interpreter start-up excluded) beside the paper's Table 3 time and
+the ratio. It then times whole ``tampkit`` processes for tray A with one cup
+(the figure to set beside PDDLStream's 1.0 to 1.4 s for its one-object Kuka
+kitchen problem on this kind of machine). The last line is JSON.
+
+    python benchmarks/bench_pipeline.py [--robot kuka] [--trays a,b,c,d,e,f] [--cups 1,2,3,4] [--processes 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from tampkit import testing
+from tampkit.sweep import PAPER_TABLE3, outcome
+
+TARGET_SPEEDUP = 30.0
+
+
+def scenario(robot: str, tray: str, cups: int, seed: int) -> dict[str, object]:
+    """One run of the pipeline; its outcome, backtracks, times and ratio to the paper."""
+    result = testing.run(
+        [f"+robot={robot}", f"+scene=tray_{tray}", f"scene.cups={cups}", f"seed={seed}"],
+        plugins={},
+    )
+    document = result.to_dict()
+    paper = min(total for _, _, total in PAPER_TABLE3[(tray.upper(), cups)])
+    total = result.times.total
+    return {
+        "tray": tray.upper(),
+        "cups": cups,
+        "status": result.status.value,
+        "outcome": outcome(document),
+        "geometric_backtracks": result.geometric_backtracks,
+        "symbolic_backtracks": result.symbolic_backtracks,
+        "times": {k: round(v, 3) for k, v in result.times.to_dict().items()},
+        "paper_total_s": paper,
+        "speedup": round(paper / total, 1),
+        "meets_target": result.status.value == "solved" and paper / total >= TARGET_SPEEDUP,
+    }
+
+
+def whole_process(robot: str, repeats: int) -> list[float]:
+    """Wall-clock seconds of complete ``tampkit`` processes for tray A with one cup."""
+    seconds = []
+    with tempfile.TemporaryDirectory() as directory:
+        for index in range(repeats):
+            started = time.perf_counter()
+            subprocess.run(
+                [
+                    sys.executable,
+                    "-c",
+                    "from tampkit.cli import main; main()",
+                    f"+robot={robot}",
+                    "+scene=tray_a",
+                    "scene.cups=1",
+                    "report.pictures=false",
+                    "report.animation=false",
+                    f"hydra.run.dir={Path(directory) / str(index)}",
+                ],
+                check=True,
+                capture_output=True,
+            )
+            seconds.append(time.perf_counter() - started)
+    return seconds
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--robot", default="kuka")
+    parser.add_argument("--trays", default="a,b,c,d,e,f")
+    parser.add_argument("--cups", default="1,2,3,4")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--processes", type=int, default=3, help="whole-process repetitions")
+    args = parser.parse_args()
+
+    rows = []
+    for tray in args.trays.split(","):
+        for cups in (int(c) for c in args.cups.split(",")):
+            row = scenario(args.robot, tray, cups, args.seed)
+            rows.append(row)
+            print(
+                f"tray {row['tray']} {cups} cups: {row['status']:8} {row['outcome']:10} "
+                f"bt {row['geometric_backtracks']}/{row['symbolic_backtracks']} "
+                f"{row['times']['total']:7.2f} s (paper {row['paper_total_s']:7.2f} s, x{row['speedup']})",
+                flush=True,
+            )
+    processes = whole_process(args.robot, args.processes) if args.processes else []
+    if processes:
+        print(f"whole process, tray A with 1 cup: median {statistics.median(processes):.2f} s over {len(processes)}")
+    summary = {
+        "robot": args.robot,
+        "scenarios": rows,
+        "solved": sum(r["status"] == "solved" for r in rows),
+        "meeting_30x": sum(bool(r["meets_target"]) for r in rows),
+        "whole_process_tray_a_1_cup_s": round(statistics.median(processes), 3) if processes else None,
+        "pddlstream_reference_process_s": [1.0, 1.4],
+    }
+    print(json.dumps(summary))
+
+
+if __name__ == "__main__":
+    main()
