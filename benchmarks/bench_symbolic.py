@@ -33,7 +33,7 @@ from typing import Any
 from omegaconf import OmegaConf
 
 from tampkit import resources
-from tampkit.components import StageStatus, SymbolicPlanRequest, SymbolicProblem
+from tampkit.components import SymbolicPlanRequest, SymbolicProblem
 from tampkit.config import SceneConfig
 from tampkit.loading import scene_from_config
 from tampkit.model import SymbolicState
@@ -54,45 +54,49 @@ def tray_problem(cups: int) -> SymbolicProblem:
     return SymbolicProblem(resources.config_dir() / "domain/cups.pddl", objects, SymbolicState.of(initial), scene.goal)
 
 
-def build(name: str) -> Any:
-    """A planner with its default parameters."""
+def build(name: str, time_limit: float) -> Any:
+    """A planner with its default parameters and ``time_limit`` seconds per call."""
     if name == "fast_downward":
         from tampkit_plugins.fast_downward.params import FastDownwardParams
         from tampkit_plugins.fast_downward.planner import FastDownwardPlanner
 
-        return FastDownwardPlanner(FastDownwardParams())
+        return FastDownwardPlanner(FastDownwardParams(time_limit=time_limit))
     from tampkit_plugins.fast_downward.params import SymkParams
     from tampkit_plugins.symk.planner import SymkPlanner
 
-    return SymkPlanner(SymkParams())
+    return SymkPlanner(SymkParams(time_limit=time_limit))
 
 
-def timed_plans(name: str, cups: int) -> tuple[float, float, str, int]:
+def timed_plans(name: str, cups: int, time_limit: float) -> dict[str, Any]:
     """Seconds for the first and the second plan of a fresh planner, how the
     second call ended (``ok``, or a failure reason: for one cup no second
     placement exists), and the first plan's length."""
-    planner = build(name)
+    planner = build(name, time_limit)
     problem = tray_problem(cups)
     start = time.perf_counter()
     first = planner.plan(SymbolicPlanRequest(problem))
     middle = time.perf_counter()
-    if first.status is not StageStatus.OK:
-        raise SystemExit(f"{name}, {cups} cups: {first.failure}")
+    if first.failure is not None:
+        return {"first": middle - start, "outcome": first.failure.reason}
     second = planner.plan(SymbolicPlanRequest(problem, (first.plan,)))
     end = time.perf_counter()
-    outcome = "ok" if second.failure is None else second.failure.reason
-    return middle - start, end - middle, outcome, len(first.plan.actions)
+    return {
+        "first": middle - start,
+        "outcome": "ok",
+        "actions": len(first.plan.actions),
+        "second": end - middle,
+        "second_outcome": "ok" if second.failure is None else second.failure.reason,
+    }
 
 
-def process_seconds(name: str, cups: int) -> float:
-    """Wall-clock seconds of a fresh process that plans once."""
+def process_seconds(name: str, cups: int, time_limit: float) -> float:
+    """Wall-clock seconds of a fresh process that builds the planner and plans once."""
     code = (
         "import sys; sys.path.insert(0, 'benchmarks'); import bench_symbolic as b; "
-        f"p = b.build({name!r}); r = p.plan(b.SymbolicPlanRequest(b.tray_problem({cups}))); "
-        "sys.exit(0 if r.plan else 1)"
+        f"p = b.build({name!r}, {time_limit}); r = p.plan(b.SymbolicPlanRequest(b.tray_problem({cups})))"
     )
     start = time.perf_counter()
-    subprocess.run([sys.executable, "-c", code], check=True)
+    subprocess.run([sys.executable, "-c", code], check=False)
     return time.perf_counter() - start
 
 
@@ -101,24 +105,28 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--cups", type=int, nargs="+", default=[1, 2, 4, 8, 16])
+    parser.add_argument("--time-limit", type=float, default=10.0, help="seconds per planner call")
     args = parser.parse_args()
     figures: dict[str, Any] = {"unit": "seconds", "target_first": TARGET_SECONDS, "repeats": args.repeats}
     for name in PLANNERS:
         rows = {}
         for cups in args.cups:
-            runs = [timed_plans(name, cups) for _ in range(args.repeats)]
-            row = {
-                "first": round(statistics.median(r[0] for r in runs), 3),
-                "second": round(statistics.median(r[1] for r in runs), 3),
-                "second_outcome": runs[0][2],
-                "actions": runs[0][3],
-                "process": round(process_seconds(name, cups), 3),
-            }
+            runs = [timed_plans(name, cups, args.time_limit) for _ in range(args.repeats)]
+            row = dict(runs[0])
+            for key in ("first", "second"):
+                if key in row:
+                    row[key] = round(statistics.median(r.get(key, 0.0) for r in runs), 3)
+            row["process"] = round(process_seconds(name, cups, args.time_limit), 3)
             rows[str(cups)] = row
             print(f"{name:14s} {cups:2d} cups: {row}", flush=True)
         figures[name] = rows
     figures["meets_target"] = {
-        name: all(figures[name][str(c)]["first"] <= TARGET_SECONDS for c in args.cups if c >= 4) for name in PLANNERS
+        name: all(
+            figures[name][str(c)]["outcome"] == "ok" and figures[name][str(c)]["first"] <= TARGET_SECONDS
+            for c in args.cups
+            if c >= 4
+        )
+        for name in PLANNERS
     }
     print(json.dumps(figures))
 
