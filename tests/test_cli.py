@@ -110,37 +110,17 @@ def test_multirun_summarises_every_job_even_when_some_crash(tmp_path):
 
 
 @pytest.mark.slow
-def test_joblib_launcher_runs_jobs_in_processes(tmp_path):
+@pytest.mark.parametrize(
+    "launcher",
+    [
+        ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"],
+        ["hydra/launcher=ray", "+hydra.launcher.ray.init.num_cpus=2"],
+    ],
+    ids=["joblib", "ray"],
+)
+def test_launchers_run_jobs_in_parallel_processes(tmp_path, launcher):
     sweep = tmp_path / "sweep"
-    run = tampkit(
-        "-m",
-        "hydra/launcher=joblib",
-        "hydra.launcher.n_jobs=2",
-        "seed=1,2",
-        f"hydra.sweep.dir={sweep}",
-        cwd=tmp_path,
-        fakes=True,
-        timeout=300,
-    )
-    assert run.returncode == 0, run.stderr
-    rows = list(csv.DictReader((sweep / "summary.csv").open()))
-    assert sorted(r["seed"] for r in rows) == ["1", "2"]
-    assert {r["status"] for r in rows} == {"solved"}
-
-
-@pytest.mark.slow
-def test_ray_launcher_runs_jobs_on_a_local_ray_instance(tmp_path):
-    sweep = tmp_path / "sweep"
-    run = tampkit(
-        "-m",
-        "hydra/launcher=ray",
-        "+hydra.launcher.ray.init.num_cpus=2",
-        "seed=1,2",
-        f"hydra.sweep.dir={sweep}",
-        cwd=tmp_path,
-        fakes=True,
-        timeout=300,
-    )
+    run = tampkit("-m", *launcher, "seed=1,2", f"hydra.sweep.dir={sweep}", cwd=tmp_path, fakes=True, timeout=300)
     assert run.returncode == 0, run.stderr
     rows = list(csv.DictReader((sweep / "summary.csv").open()))
     assert sorted(r["seed"] for r in rows) == ["1", "2"]
