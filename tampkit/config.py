@@ -117,7 +117,7 @@ class BudgetConfig:
 
 
 @dataclass
-class ReportConfig:
+class OutputConfig:
     """What the built-in reporter writes into each run's output directory."""
 
     pictures: bool = True
@@ -140,7 +140,7 @@ class TampkitConfig:
     simulator: ComponentConfig = field(default_factory=ComponentConfig)
     backtrack: BacktrackConfig = field(default_factory=BacktrackConfig)
     budget: BudgetConfig = field(default_factory=BudgetConfig)
-    report: ReportConfig = field(default_factory=ReportConfig)
+    output: OutputConfig = field(default_factory=OutputConfig)
     seed: int = 0
 
 

@@ -97,7 +97,7 @@ class Driver:
         limits: Limits,
         seed: int,
         output_dir: Path | None = None,
-        report: Mapping[str, Any] | None = None,
+        output: Mapping[str, Any] | None = None,
     ) -> None:
         self.scene = scene
         self.robot = robot
@@ -107,7 +107,7 @@ class Driver:
         self.limits = limits
         self.seed = seed
         self.output_dir = output_dir
-        self.report = dict(report or {})
+        self.output = dict(output or {})
         self._clock = StageClock()
         self._attempt = (0, 0)
         self._failures: list[Failure] = []
@@ -126,7 +126,7 @@ class Driver:
                 self.limits.symbolic_backtracks,
                 self.seed,
                 self.output_dir,
-                self.report,
+                self.output,
             )
         )
         started = time.perf_counter()

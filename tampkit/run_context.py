@@ -15,7 +15,7 @@ from tampkit.robot import RobotSpec
 class RunInfo:
     """A run about to start: its scene, robot, the component chosen for each
     kind (by name), the backtracking limits, the seed, where files go, and the
-    ``report`` config section (options for reporter plugins)."""
+    ``output`` config section (what reporter plugins should write)."""
 
     scene: Scene
     robot: RobotSpec | None
@@ -24,4 +24,4 @@ class RunInfo:
     symbolic_backtracks: int
     seed: int
     output_dir: Path | None
-    report: Mapping[str, Any] = field(default_factory=dict)
+    output: Mapping[str, Any] = field(default_factory=dict)

@@ -71,7 +71,7 @@ def build_driver(cfg: DictConfig, host: PluginHost, output_dir: Path | None) -> 
         limits=limits,
         seed=cfg.seed,
         output_dir=output_dir,
-        report=_plain(cfg.report),
+        output=_plain(cfg.output),
     )
 
 

@@ -1,7 +1,7 @@
 """The built-in reporter: pictures and a 3D animation of every run's plan.
 
-After each run with an output directory it writes, as the ``report`` config
-section asks (``report.pictures``, ``report.animation``):
+After each run with an output directory it writes, as the ``output`` config
+section asks (``output.pictures``, ``output.animation``):
 
 * ``pictures/NN_<step>.png``: top and side views of the scene before the
   plan, after each placement, and at the end;
@@ -32,7 +32,7 @@ class Reporter:
     @hookimpl
     def tampkit_on_run_start(self, run: RunInfo) -> None:
         self._scene = run.scene
-        self._options = dict(run.report)
+        self._options = dict(run.output)
 
     @hookimpl
     def tampkit_on_run_end(self, result: RunResult, output_dir: Path | None) -> None:
