@@ -170,6 +170,12 @@ def test_an_unsolvable_goal_is_a_typed_no_plan(planner: FastDownwardPlanner) -> 
     assert result.failure.reason == "unsolvable" and result.failure.stage is Stage.SYMBOLIC
 
 
+def test_a_contradictory_goal_is_a_typed_no_plan(planner: FastDownwardPlanner) -> None:
+    result = planner.plan(SymbolicPlanRequest(problem(1, "(and (above cup1 tray) (not (above cup1 tray)))")))
+    assert result.status is StageStatus.FAILED and result.failure is not None
+    assert result.failure.reason == "unsolvable" and "contradicts" in result.failure.message
+
+
 def test_no_time_left_is_a_timeout(planner: FastDownwardPlanner) -> None:
     result = planner.plan(SymbolicPlanRequest(problem(1, NO_CUP_ON_TABLE), deadline=Deadline.after(0)))
     assert result.status is StageStatus.TIMEOUT and result.failure is not None

@@ -75,6 +75,8 @@ class UnifiedPlanner(ABC):
         if seconds <= 0:
             return self.failure(StageStatus.TIMEOUT, "time_limit", "no time left for symbolic planning", request)
         task = self.task(request)
+        if _contradictory(task.problem):
+            return self.failure(StageStatus.FAILED, "unsolvable", "the goal contradicts itself", request)
         return self.search(task, request, seconds)
 
     def task(self, request: SymbolicPlanRequest) -> Task:
@@ -143,6 +145,13 @@ class UnifiedPlanner(ABC):
         """Whether ``plan`` ends outside every pattern."""
         moved = self.placements.moved(plan)
         return not any(p.matches(plan.states[-1], moved) for p in patterns)
+
+
+def _contradictory(problem: Problem) -> bool:
+    """Whether the goal simplifies to false, such as ``(and (p) (not (p)))``."""
+    manager = problem.environment.expression_manager
+    goal = problem.environment.simplifier.simplify(manager.And(problem.goals))
+    return bool(goal.is_false())
 
 
 def _admits(problem: Problem, atom: Atom) -> bool:
