@@ -14,13 +14,14 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 import numpy.typing as npt
 from tampkit_plugins.bfgs.contact import ContactPairs
 
-from tampkit.components import PredicateModel
-from tampkit.features import TRANSLATION, pair_features, unary_features
+from tampkit.components import PredicateEvaluation, PredicateModel
+from tampkit.features import TRANSLATION, UNARY_POSITION, pair_features, unary_features
 from tampkit.model import Literal, Pose, WorldObject
 
 FloatArray = npt.NDArray[np.float64]
@@ -34,8 +35,9 @@ POSITION_UNIT = 0.01
 class LiteralGroup:
     """The literals of one predicate: who their arguments are (indices into
     the scene's objects), which are positive, their constant feature columns,
-    and the masks that apply to each (per predicate: Eq. 7's means over the
-    translation and their standard deviations)."""
+    and the masks that apply to them (per predicate: Eq. 7's means over the
+    translation and their standard deviations, one row per mask with the
+    index of the literal it applies to)."""
 
     predicate: str
     literals: tuple[Literal, ...]
@@ -43,8 +45,14 @@ class LiteralGroup:
     second: IntArray
     positive: npt.NDArray[np.bool_]
     base: FloatArray
-    mask_means: tuple[FloatArray, ...]
-    mask_sigmas: tuple[FloatArray, ...]
+    mask_rows: IntArray
+    mask_means: FloatArray
+    mask_sigmas: FloatArray
+
+    @property
+    def varying(self) -> slice:
+        """The feature columns the search moves: T for a pair predicate, the position for a unary one."""
+        return TRANSLATION if self.base.shape[1] > 10 else UNARY_POSITION
 
 
 @dataclass(frozen=True)
@@ -58,6 +66,24 @@ class Evaluation:
     penetration: float
     literal_probabilities: dict[Literal, float]
     mask_values: dict[Literal, float]
+
+
+class ConditionalEvaluation(Protocol):
+    """Evaluates fixed atoms at new values of their varying feature columns."""
+
+    def __call__(self, values: FloatArray) -> PredicateEvaluation:
+        """``Pr`` at ``values`` (N, k), gradients with respect to those values."""
+        ...
+
+
+@runtime_checkable
+class ConditionalSource(Protocol):
+    """A predicate model with a fast path for atoms whose features vary in a few columns only
+    (the kde model's ``conditional``); other models are evaluated through ``evaluate``."""
+
+    def conditional(self, predicate: str, base: FloatArray, varying: slice) -> ConditionalEvaluation:
+        """An evaluator of ``predicate`` for the rows ``base`` (N, D) varying in ``varying``."""
+        ...
 
 
 class Objective:
@@ -81,6 +107,10 @@ class Objective:
         self.penetration_weight = penetration_weight
         self._positions = np.array([p.position for p in poses], dtype=np.float64)
         self._orientations = tuple(p.orientation for p in poses)
+        source = model if isinstance(model, ConditionalSource) else None
+        self._fast = tuple(
+            None if source is None else source.conditional(g.predicate, g.base, g.varying) for g in self.groups
+        )
 
     def positions(self, variables: FloatArray) -> FloatArray:
         """Every object's position (n_objects, 3) with the placed ones set from ``variables``."""
@@ -97,48 +127,58 @@ class Objective:
         positions = self.positions(variables)
         return {self.objects[i].name: Pose(tuple(positions[i]), self._orientations[i]) for i in self.placed}
 
-    def _group_terms(
-        self, group: LiteralGroup, positions: FloatArray, gradient: bool
-    ) -> tuple[FloatArray, FloatArray, FloatArray | None, FloatArray]:
-        """Per literal: log probability of holding, log (1 - largest mask),
-        their summed gradient with respect to T (None if not asked), the mask values."""
-        features = group.base.copy()
-        if features.shape[1] > 10:
-            features[:, TRANSLATION] = positions[group.first] - positions[group.second]
-        else:
-            features[:, 3:6] = positions[group.first]
-        evaluation = self.model.evaluate(group.predicate, features, gradient=gradient)
-        log_terms = np.where(group.positive, evaluation.log_p, evaluation.log_not_p)
-        grad = None
-        if gradient:
-            assert evaluation.grad_log_p is not None and evaluation.grad_log_not_p is not None
-            grad_full = np.where(group.positive[:, None], evaluation.grad_log_p, evaluation.grad_log_not_p)
-            grad = grad_full[:, TRANSLATION] if features.shape[1] > 10 else grad_full[:, 3:6]
-        translations = features[:, TRANSLATION] if features.shape[1] > 10 else features[:, 3:6]
-        mask_values = np.zeros(len(features))
-        log_mask = np.zeros(len(features))
-        for row, (means, sigmas) in enumerate(zip(group.mask_means, group.mask_sigmas, strict=True)):
-            if len(means) == 0:
-                continue
-            offsets = (translations[row] - means) / sigmas
-            values = np.exp(-0.5 * (offsets**2).sum(axis=1))
-            strongest = int(np.argmax(values))
-            value = min(float(values[strongest]), 1.0 - 1e-12)
-            mask_values[row] = value
-            log_mask[row] = np.log1p(-value)
-            if grad is not None:
-                # d log(1 - K) / dT = K / (1 - K) * (T - mu) / sigma^2
-                grad[row] += value / (1.0 - value) * offsets[strongest] / sigmas[strongest]
-        return log_terms, log_mask, grad, mask_values
+    def _varying(self, group: LiteralGroup, positions: FloatArray) -> FloatArray:
+        """The literals' varying feature columns at ``positions``: T for pairs, the position for unary ones."""
+        if group.base.shape[1] > 10:
+            varying: FloatArray = positions[group.first] - positions[group.second]
+            return varying
+        unary: FloatArray = positions[group.first]
+        return unary
+
+    def _masks(self, group: LiteralGroup, varying: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Per literal: its largest mask value (Eq. 7), log (1 - that value) (Eq. 8) and the
+        gradient of the latter with respect to the varying columns."""
+        rows = len(varying)
+        values, log_mask, grad = np.zeros(rows), np.zeros(rows), np.zeros((rows, 3))
+        if len(group.mask_rows) == 0:
+            return values, log_mask, grad
+        offsets = (varying[group.mask_rows] - group.mask_means) / group.mask_sigmas
+        strengths = np.minimum(np.exp(-0.5 * (offsets**2).sum(axis=1)), 1.0 - 1e-12)
+        # The strongest mask of each row: sort by (row, strength) and take each row's last entry.
+        order = np.lexsort((strengths, group.mask_rows))
+        last = order[np.append(group.mask_rows[order][1:] != group.mask_rows[order][:-1], True)]
+        target = group.mask_rows[last]
+        values[target] = strengths[last]
+        log_mask[target] = np.log1p(-strengths[last])
+        # d log(1 - K) / dT = K / (1 - K) * (T - mu) / sigma^2
+        factor = strengths[last] / (1.0 - strengths[last])
+        grad[target] = factor[:, None] * offsets[last] / group.mask_sigmas[last]
+        return values, log_mask, grad
 
     def __call__(self, variables: FloatArray) -> tuple[float, FloatArray]:
         """The objective value and its gradient with respect to ``variables``."""
         positions = self.positions(variables)
         total = 0.0
         gradient = np.zeros_like(positions)
-        for group in self.groups:
-            log_terms, log_mask, grad, _ = self._group_terms(group, positions, gradient=True)
-            assert grad is not None
+        for group, fast in zip(self.groups, self._fast, strict=True):
+            varying = self._varying(group, positions)
+            if fast is not None:
+                evaluation = fast(varying)
+                assert evaluation.grad_log_p is not None and evaluation.grad_log_not_p is not None
+                grad_p, grad_not_p = evaluation.grad_log_p, evaluation.grad_log_not_p
+            else:
+                features = group.base.copy()
+                features[:, group.varying] = varying
+                evaluation = self.model.evaluate(group.predicate, features, gradient=True)
+                assert evaluation.grad_log_p is not None and evaluation.grad_log_not_p is not None
+                grad_p, grad_not_p = (
+                    evaluation.grad_log_p[:, group.varying],
+                    evaluation.grad_log_not_p[:, group.varying],
+                )
+            log_terms = np.where(group.positive, evaluation.log_p, evaluation.log_not_p)
+            grad = np.where(group.positive[:, None], grad_p, grad_not_p)
+            _, log_mask, mask_grad = self._masks(group, varying)
+            grad = grad + mask_grad
             total -= float(log_terms.sum() + log_mask.sum())
             np.add.at(gradient, group.first, -grad)
             if group.base.shape[1] > 10:
@@ -149,13 +189,18 @@ class Objective:
         return total, gradient[self.placed].ravel() * POSITION_UNIT
 
     def evaluate(self, variables: FloatArray) -> Evaluation:
-        """The parts of the objective at ``variables`` (see :class:`Evaluation`)."""
+        """The parts of the objective at ``variables`` (see :class:`Evaluation`), with the full model."""
         positions = self.positions(variables)
         log_probability = masked = 0.0
         probabilities: dict[Literal, float] = {}
         masks: dict[Literal, float] = {}
         for group in self.groups:
-            log_terms, log_mask, _, mask_values = self._group_terms(group, positions, gradient=False)
+            varying = self._varying(group, positions)
+            features = group.base.copy()
+            features[:, group.varying] = varying
+            evaluation = self.model.evaluate(group.predicate, features)
+            log_terms = np.where(group.positive, evaluation.log_p, evaluation.log_not_p)
+            mask_values, log_mask, _ = self._masks(group, varying)
             log_probability += float(log_terms.sum())
             masked += float(log_terms.sum() + log_mask.sum())
             for literal, log_term, mask in zip(group.literals, log_terms, mask_values, strict=True):

@@ -283,12 +283,13 @@ def _groups(
         second = first if unary else np.array([index[lit.atom.args[1]] for lit in literals], dtype=np.intp)
         base = constant_features(objects, poses, first, None if unary else second)
         masks = _mask_centres(request, objects, index, literals, placed, unary, params.mask_scale)
-        mask_means, mask_sigmas = [], []
+        mask_rows, mask_means, mask_sigmas = [], [], []
         for row, lit in enumerate(literals):
-            means = [m for size, m, _ in masks if lit.positive and np.allclose(size, _pair_sizes(base[row], unary))]
-            sigmas = [s for size, _, s in masks if lit.positive and np.allclose(size, _pair_sizes(base[row], unary))]
-            mask_means.append(np.array(means).reshape(-1, 3))
-            mask_sigmas.append(np.array(sigmas).reshape(-1, 3))
+            for size, mean, sigma in masks:
+                if lit.positive and np.allclose(size, _pair_sizes(base[row], unary)):
+                    mask_rows.append(row)
+                    mask_means.append(mean)
+                    mask_sigmas.append(sigma)
         groups.append(
             LiteralGroup(
                 predicate,
@@ -297,8 +298,9 @@ def _groups(
                 second,
                 np.array([lit.positive for lit in literals]),
                 base,
-                tuple(mask_means),
-                tuple(mask_sigmas),
+                np.array(mask_rows, dtype=np.intp),
+                np.array(mask_means).reshape(-1, 3),
+                np.array(mask_sigmas).reshape(-1, 3),
             )
         )
     return groups

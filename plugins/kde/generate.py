@@ -2,8 +2,8 @@
 
 Each scene has the table, a tray (with up to three obstacles on it) or a
 saucer, and two upright cups arranged as people and robot programs leave
-them: standing on the table, on the tray or saucer (some overhanging an
-edge), beside an edge or another cup, against an obstacle, held in the air
+them: standing on the table, on the tray or saucer (most with the whole
+base on it, some set down across its rim), beside an edge or another cup, against an obstacle, held in the air
 (some just above a surface), held over or nested in the other cup. Every
 ordered pair (cup, other object) of an admitted type is labelled with the
 rules of :mod:`tampkit_plugins.kde.labelling`, and the datasets are drawn
@@ -136,8 +136,11 @@ def _place_cup(rng: np.random.Generator, scene: _Scene, cup: WorldObject, mode: 
     obstacles = [o.name for o in scene.objects if o.type == "obstacle"]
     table_top = _top(scene, "table")
     if mode == "on_support":
-        inset = radius if rng.random() < 0.7 else 0.0
-        x, y = _in_footprint(rng, scene, support, inset)
+        # Set down properly (the whole base on the support) or carelessly across its rim.
+        if rng.random() < 0.7:
+            x, y = _in_footprint(rng, scene, support, radius)
+        else:
+            x, y = _beside(rng, scene, support, -rng.uniform(-0.5 * radius, 0.25 * radius))
         z = _top(scene, support)
     elif mode == "on_table":
         x, y = _in_footprint(rng, scene, "table", radius)
@@ -146,7 +149,7 @@ def _place_cup(rng: np.random.Generator, scene: _Scene, cup: WorldObject, mode: 
         x, y = _beside(rng, scene, support, radius + _edge_gap(rng))
         z = table_top
     elif mode == "held_over_support":
-        x, y = _in_footprint(rng, scene, support, 0.0)
+        x, y = _in_footprint(rng, scene, support, radius)
         z = _top(scene, support) + rng.uniform(0.01, 0.25)
     elif mode == "just_above_support":
         x, y = _in_footprint(rng, scene, support, radius)

@@ -7,6 +7,9 @@ cups and cylinders are round in plan view, boxes rectangular.
 * ``above(A, B)``: A's centre lies over B's footprint and A's bottom is at
   least :data:`ABOVE_MARGIN` above B's bottom. So a cup nested in another is
   above it, and above whatever that one stands on (the paper's Table 1 (d)).
+  Over a support that is not a cup (a tray, a saucer) the centre must lie
+  :data:`SUPPORT_INSET` of A's radius inside the edge: a cup counts as on a
+  tray only where it would stand safely on it, not teetering on the rim.
 * ``touching(A, B)``: the surfaces are less than :data:`CONTACT_GAP` apart. A
   cup nested in another rests on its inner wall :data:`NEST_RISE` above the
   lower cup's bottom: it touches that cup, not the surface under it.
@@ -21,6 +24,9 @@ from tampkit.model import Pose, Shape, WorldObject
 
 ABOVE_MARGIN = 0.01
 """How far A's bottom must be above B's bottom for ``above`` (metres)."""
+
+SUPPORT_INSET = 0.5
+"""How far inside a support's edge (as a fraction of A's radius) A's centre must lie for ``above``."""
 
 CONTACT_GAP = 0.003
 """Surfaces closer than this touch (metres)."""
@@ -56,12 +62,12 @@ class Body:
         return min(self.half_x, self.half_y)
 
 
-def centre_over(a: Body, b: Body) -> bool:
-    """Whether A's plan-view centre lies within B's footprint."""
+def centre_over(a: Body, b: Body, inset: float = 0.0) -> bool:
+    """Whether A's plan-view centre lies within B's footprint shrunk by ``inset`` on every side."""
     dx, dy = a.x - b.x, a.y - b.y
     if b.round:
-        return math.hypot(dx, dy) <= b.radius
-    return abs(dx) <= b.half_x and abs(dy) <= b.half_y
+        return math.hypot(dx, dy) <= b.radius - inset
+    return abs(dx) <= b.half_x - inset and abs(dy) <= b.half_y - inset
 
 
 def horizontal_gap(a: Body, b: Body) -> float:
@@ -102,7 +108,8 @@ def surface_distance(a: Body, b: Body) -> float:
 
 def above(a: Body, b: Body) -> bool:
     """The labelling rule of ``above(A, B)``."""
-    return centre_over(a, b) and a.bottom >= b.bottom + ABOVE_MARGIN
+    inset = 0.0 if b.cup else SUPPORT_INSET * a.radius
+    return centre_over(a, b, inset) and a.bottom >= b.bottom + ABOVE_MARGIN
 
 
 def touching(a: Body, b: Body) -> bool:

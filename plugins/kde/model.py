@@ -10,6 +10,7 @@ from types import MappingProxyType
 import numpy as np
 import numpy.typing as npt
 from tampkit_plugins.kde.classifier import KdeClassifier
+from tampkit_plugins.kde.conditional import ConditionalEvaluator
 from tampkit_plugins.kde.crossval import choose_bandwidth
 from tampkit_plugins.kde.dataset import LabelledDataset, feature_columns, load_dataset
 from tampkit_plugins.kde.generate import DATA_DIR
@@ -113,11 +114,29 @@ class KdePredicateModel:
         """The positive training examples of ``predicate`` (the optimiser's initial estimates)."""
         return self.predicates[predicate].dataset.positives
 
-    def evaluate(self, predicate: str, features: FloatArray, *, gradient: bool = False) -> PredicateEvaluation:
-        """``log Pr`` and ``log (1 - Pr)`` of ``predicate`` for (N, D) features, with gradients if asked."""
+    def conditional(self, predicate: str, base: FloatArray, varying: slice) -> ConditionalEvaluator:
+        """A fast evaluator of ``predicate`` for atoms whose features differ from ``base`` (N, D) only in the
+        ``varying`` columns (see :mod:`tampkit_plugins.kde.conditional`)."""
+        learned = self._learned(predicate)
+        dataset = learned.weighted_dataset
+        return ConditionalEvaluator(
+            dataset.positives,
+            dataset.negatives,
+            learned.weights,
+            learned.bandwidth,
+            base,
+            varying,
+        )
+
+    def _learned(self, predicate: str) -> LearnedPredicate:
         learned = self.predicates.get(predicate)
         if learned is None:
             raise KeyError(f"the kde model has no predicate {predicate!r} (it has {', '.join(self.predicates)})")
+        return learned
+
+    def evaluate(self, predicate: str, features: FloatArray, *, gradient: bool = False) -> PredicateEvaluation:
+        """``log Pr`` and ``log (1 - Pr)`` of ``predicate`` for (N, D) features, with gradients if asked."""
+        learned = self._learned(predicate)
         weights = learned.weights
         evaluation = learned.classifier.evaluate(np.atleast_2d(features) * weights, gradient=gradient)
         if not gradient:

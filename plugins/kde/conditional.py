@@ -1,0 +1,173 @@
+"""Fast KDE evaluation for queries whose features vary in a few columns only.
+
+During geometry optimisation a literal's object sizes and rotations stay
+constant: only the translation (or, for a unary predicate, the position)
+moves. The kernel exponent then splits into a constant part per training
+point, ``-||c - c_i||^2 / h^2`` over the fixed columns, and a varying part
+over the moving ones. A :class:`ConditionalEvaluator` computes the constant
+part once, keeps per atom only the training points of matching object sizes
+and pair type (those whose constant part lies within :data:`CUTOFF` nats of
+the best of their class: farther points weigh less than ``e^-CUTOFF`` of the
+nearest matching ones), and evaluates every atom of a predicate in one flat,
+vectorised pass with segment reductions, with the gradient with respect to
+the varying columns.
+
+The truncation is checked at every call: an atom whose kept points weigh less
+than ``e^MARGIN`` times an upper bound of the left-out ones (their largest
+constant part, their number, and the query's distance to the bounding box of
+their varying values give it; falling short happens
+for object sizes unlike any training example, or far from all of them) is
+evaluated with the full classifier instead, so the result is the full
+model's to within a relative ``e^-MARGIN``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+from tampkit_plugins.kde.classifier import LogDensities, evaluation_from_densities
+
+from tampkit.components import PredicateEvaluation
+
+FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
+
+CUTOFF = 30.0
+"""Training points whose constant kernel exponent is more than this many nats below
+the best of their class (for the same atom) are left out of that atom's sums."""
+
+MARGIN = 20.0
+"""How many nats the kept points of a class must outweigh the bound of its left-out ones."""
+
+_Part = tuple[FloatArray, FloatArray]
+"""One class's points for one atom: their constant exponents (n,) and varying values (n, k)."""
+
+
+@dataclass(frozen=True)
+class _Segments:
+    """Kernel sums over R atoms laid out flat: segment ``2r`` holds atom r's positive
+    points and ``2r + 1`` its negative ones."""
+
+    constant: FloatArray
+    targets: FloatArray
+    starts: IntArray
+    segment: IntArray
+    row: IntArray
+
+    @classmethod
+    def of(cls, parts: list[_Part]) -> _Segments:
+        """Segments from the parts of atoms 0, 1, ... (positives then negatives of each)."""
+        lengths = np.array([len(constant) for constant, _ in parts], dtype=np.intp)
+        starts = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
+        segment = np.repeat(np.arange(len(parts)), lengths)
+        return cls(
+            np.concatenate([c for c, _ in parts]),
+            np.concatenate([t for _, t in parts]),
+            starts,
+            segment,
+            segment // 2,
+        )
+
+    def log_sums(self, queries: FloatArray, scale: float, gradient: bool) -> tuple[FloatArray, FloatArray | None]:
+        """Per segment, ``log sum_i exp(c_i - scale ||q - t_i||^2)`` and (if asked) its gradient in q."""
+        difference = queries[self.row] - self.targets
+        exponent = self.constant - np.einsum("ij,ij->i", difference, difference) * scale
+        shift = np.maximum.reduceat(exponent, self.starts)
+        terms = np.exp(exponent - shift[self.segment])
+        totals = np.add.reduceat(terms, self.starts)
+        logs: FloatArray = shift + np.log(totals)
+        if not gradient:
+            return logs, None
+        # d log K / dq = -2 scale * sum_i w_i (q - t_i) / sum_i w_i
+        weighted = np.add.reduceat(terms[:, None] * difference, self.starts, axis=0) / totals[:, None]
+        return logs, -2.0 * scale * weighted
+
+
+class ConditionalEvaluator:
+    """``Pr(C|G)`` for N atoms whose features differ from ``base`` only in ``varying``.
+
+    ``positives`` and ``negatives`` are the training examples in the space the
+    kernel sees (already scaled by the feature ``weights``); ``base`` are the
+    atoms' unweighted feature rows (N, D); calls take the unweighted varying
+    values (N, len(varying)) and return a :class:`PredicateEvaluation` whose
+    gradients are with respect to those values.
+    """
+
+    def __init__(
+        self,
+        positives: FloatArray,
+        negatives: FloatArray,
+        weights: FloatArray,
+        bandwidth: float,
+        base: FloatArray,
+        varying: slice,
+    ) -> None:
+        base = np.atleast_2d(np.asarray(base, dtype=np.float64))
+        if base.ndim != 2 or base.shape[1] != positives.shape[1]:
+            raise ValueError(f"expected {positives.shape[1]}-D feature rows, got shape {base.shape}")
+        self._scale = 1.0 / bandwidth**2
+        self._weights = weights[varying]
+        columns = np.arange(positives.shape[1])
+        fixed = np.setdiff1d(columns, columns[varying])
+        keys, inverse = np.unique(np.round((base * weights)[:, fixed], 9), axis=0, return_inverse=True)
+        self._key = np.ravel(inverse)
+        # Per distinct constant part and class: every point, and the kept ones with the left-out ones' bound.
+        self._all: list[list[_Part]] = []
+        near: list[list[_Part]] = []
+        bounds, lows, highs = [], [], []
+        for key in keys:
+            self._all.append([])
+            near.append([])
+            for examples in (positives, negatives):
+                constant = -((examples[:, fixed] - key) ** 2).sum(axis=1) * self._scale
+                values = examples[:, varying]
+                # Sizes unlike any example's (no point within CUTOFF of an exact match) keep every point.
+                keep = constant >= (constant.max() - CUTOFF if constant.max() > -CUTOFF else -np.inf)
+                self._all[-1].append((constant, values))
+                near[-1].append((constant[keep], values[keep]))
+                if keep.all():
+                    bounds.append(-np.inf)
+                    lows.append(np.zeros(values.shape[1]))
+                    highs.append(np.zeros(values.shape[1]))
+                else:
+                    bounds.append(float(constant[~keep].max() + np.log((~keep).sum())))
+                    lows.append(values[~keep].min(axis=0))
+                    highs.append(values[~keep].max(axis=0))
+        self._near = _Segments.of([part for k in self._key for part in near[k]])
+        # Per segment of the near layout: the left-out points' bound and bounding box.
+        self._bounds = np.array(bounds).reshape(-1, 2)[self._key].ravel()
+        self._low = np.array(lows).reshape(len(keys), 2, -1)[self._key].reshape(2 * len(base), -1)
+        self._high = np.array(highs).reshape(len(keys), 2, -1)[self._key].reshape(2 * len(base), -1)
+        self._log_counts = np.log([len(positives), len(negatives)])
+        self._exact: dict[tuple[int, ...], _Segments] = {}
+
+    @property
+    def size(self) -> int:
+        """How many kernel terms one call evaluates (when no atom needs every point)."""
+        return len(self._near.constant)
+
+    def __call__(self, values: FloatArray, *, gradient: bool = True) -> PredicateEvaluation:
+        """Evaluate the atoms with their varying columns set to ``values`` (N, k)."""
+        queries = np.asarray(values, dtype=np.float64) * self._weights
+        logs, grads = self._near.log_sums(queries, self._scale, gradient)
+        doubled = queries.repeat(2, axis=0)
+        outside = np.maximum(self._low - doubled, 0.0) + np.maximum(doubled - self._high, 0.0)
+        bounds = self._bounds - (outside**2).sum(axis=1) * self._scale
+        unsure = np.flatnonzero((logs < bounds + MARGIN).reshape(-1, 2).any(axis=1))
+        if len(unsure):
+            rows = tuple(int(r) for r in unsure)
+            exact = self._exact.get(rows)
+            if exact is None:
+                exact = self._exact[rows] = _Segments.of([part for r in rows for part in self._all[self._key[r]]])
+            exact_logs, exact_grads = exact.log_sums(queries[unsure], self._scale, gradient)
+            segments = np.stack([2 * unsure, 2 * unsure + 1], axis=1).ravel()
+            logs[segments] = exact_logs
+            if grads is not None and exact_grads is not None:
+                grads[segments] = exact_grads
+        logs = logs.reshape(-1, 2) - self._log_counts
+        if grads is None:
+            return evaluation_from_densities(LogDensities(logs[:, 0], logs[:, 1]))
+        grads = grads * self._weights
+        return evaluation_from_densities(LogDensities(logs[:, 0], logs[:, 1], grads[0::2], grads[1::2]))
