@@ -12,9 +12,10 @@ import itertools
 from collections.abc import Iterable
 
 import numpy as np
+import numpy.typing as npt
 
 from tampkit.components import PredicateModel
-from tampkit.features import atom_features
+from tampkit.features import atom_features, pair_features, unary_features
 from tampkit.model import Atom, GeometricState, Literal, Scene, SymbolicState
 
 
@@ -75,3 +76,44 @@ def log_probability(model: PredicateModel, scene: Scene, state: GeometricState, 
     literal_list = list(literals)
     logs = _log_probabilities(model, scene, state, [lit.atom for lit in literal_list])
     return float(sum(logs[lit.atom][0] if lit.positive else logs[lit.atom][1] for lit in literal_list))
+
+
+def log_probability_at(
+    model: PredicateModel,
+    scene: Scene,
+    state: GeometricState,
+    literals: Iterable[Literal],
+    moving: str,
+    positions: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
+    """``log Pr(S|G)`` of ``literals`` with object ``moving`` at each of the
+    (N, 3) ``positions`` (keeping its orientation) and every other object as
+    in ``state``: one batched evaluation per literal, for heatmaps."""
+    objects = {o.name: o for o in scene.objects}
+    points = np.atleast_2d(np.asarray(positions, dtype=np.float64))
+    total = np.zeros(len(points))
+    for literal in literals:
+        args = literal.atom.args
+
+        def where(name: str) -> npt.NDArray[np.float64]:
+            return points if name == moving else np.array(state[name].position)
+
+        if len(args) == 1:
+            features = unary_features(
+                np.array(objects[args[0]].size), where(args[0]), np.array(state[args[0]].orientation)
+            )
+        else:
+            a, b = args
+            features = pair_features(
+                np.array(objects[a].size),
+                where(a),
+                np.array(state[a].orientation),
+                np.array(objects[b].size),
+                where(b),
+                np.array(state[b].orientation),
+            )
+        if len(features) != len(points):
+            features = np.repeat(features, len(points), axis=0)
+        evaluation = model.evaluate(literal.atom.predicate, features)
+        total += evaluation.log_p if literal.positive else evaluation.log_not_p
+    return total

@@ -8,9 +8,9 @@ from typing import Any
 import numpy as np
 from omegaconf import DictConfig
 from tampkit_plugins.paper.common import components, paper_scene, parse_literals, write_json
-from tampkit_plugins.paper.drawing import draw_heatmap
+from tampkit_plugins.report.pictures import draw_state
 
-from tampkit.features import pair_features
+from tampkit.mapping import log_probability_at
 from tampkit.model import Pose
 
 
@@ -20,9 +20,8 @@ def run(cfg: DictConfig, output_dir: Path) -> dict[str, Any]:
     scene = paper_scene(report.scene, int(report.cups))
     model, _ = components(cfg, scene)
     state = scene.initial.with_poses({n: Pose(tuple(p)) for n, p in report.poses.items()})
-    objects = {o.name: o for o in scene.objects}
-    moving = objects[report.cup]
-    support = objects[report.over]
+    moving = scene.object(report.cup)
+    support = scene.object(report.over)
     sx, sy, sz = support.size
     cx, cy, cz = state[support.name].position
     margin = float(report.margin)
@@ -33,28 +32,14 @@ def run(cfg: DictConfig, output_dir: Path) -> dict[str, Any]:
     files = {}
     for label, conjunction in report.maps.items():
         literals = parse_literals(conjunction, f"report.maps.{label}")
-        log_total = np.zeros(len(positions))
-        for literal in literals:
-            a, b = literal.atom.args
-            pos_a = positions if a == moving.name else np.array(state[a].position)
-            pos_b = positions if b == moving.name else np.array(state[b].position)
-            features = pair_features(
-                np.array(objects[a].size),
-                pos_a,
-                np.array(state[a].orientation),
-                np.array(objects[b].size),
-                pos_b,
-                np.array(state[b].orientation),
-            )
-            evaluation = model.evaluate(literal.atom.predicate, features)
-            log_total += evaluation.log_p if literal.positive else evaluation.log_not_p
+        log_total = log_probability_at(model, scene, state, literals, moving.name, positions)
         probabilities = np.exp(log_total).reshape(grid_x.shape)
-        path = draw_heatmap(
+        path = draw_state(
             scene,
             state,
-            (xs, ys, probabilities),
             f"({label}) {conjunction}, {moving.name} {report.height} m above the {support.name}",
             output_dir / f"heatmap_{label}.png",
+            heatmap=(xs, ys, probabilities, f"({label})"),
         )
         files[str(label)] = {"goal": conjunction, "file": path.name, "max": float(probabilities.max())}
         print(f"({label}) {conjunction}: max {probabilities.max():.3f} -> {path}")

@@ -7,7 +7,7 @@ from typing import Any
 
 from omegaconf import DictConfig
 from tampkit_plugins.paper.common import components, paper_scene, parse_literals, write_json
-from tampkit_plugins.paper.drawing import draw_state
+from tampkit_plugins.report.pictures import draw_state
 
 from tampkit.components import GeometryRequest, StageStatus
 from tampkit.model import GeometricState
