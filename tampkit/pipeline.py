@@ -127,6 +127,7 @@ class Driver:
                 self.seed,
                 self.output_dir,
                 self.output,
+                self.components.predicates,
             )
         )
         started = time.perf_counter()

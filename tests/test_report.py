@@ -3,9 +3,13 @@
 from __future__ import annotations
 
 import fake_plugin
+import numpy as np
 from fake_plugin import FAKE_OVERRIDES
+from omegaconf import OmegaConf
+from tampkit_plugins.report.pictures import placement_heatmap
 
 from tampkit import testing
+from tampkit.loading import scene_from_config
 from tampkit.results import RunStatus
 
 
@@ -18,6 +22,19 @@ def test_pictures_per_placement_and_an_offline_animation(tmp_path):
     page = (tmp_path / "plan.html").read_text()
     assert '<script src="http' not in page and len(page) > 1_000_000  # the library is inlined
     assert page.count("(move cup") >= 2  # one frame per step, labelled with its action
+
+
+def test_heatmaps_show_where_each_placement_holds(tmp_path):
+    overrides = [*FAKE_OVERRIDES, "output.heatmaps=true", "output.animation=false"]
+    result = testing.run(overrides, plugins={"fake": fake_plugin}, output_dir=tmp_path)
+    assert (tmp_path / "pictures" / "02_move_cup1_tray.png").stat().st_size > 10_000
+    scene = scene_from_config(OmegaConf.to_container(testing.compose(overrides).scene))
+    state = result.geometric_plan.steps[1].state
+    model = fake_plugin.FakePredicates(None)
+    xs, ys, probabilities, _ = placement_heatmap(model, scene, state, result.symbolic_plan.states[2], "cup1")
+    tray = state["tray"].position
+    assert probabilities[np.abs(ys - tray[1]).argmin(), np.abs(xs - tray[0]).argmin()] > 0.5
+    assert probabilities[0, 0] < 0.5  # off the tray
 
 
 def test_output_options_turn_the_files_off(tmp_path):

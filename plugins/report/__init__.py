@@ -4,7 +4,8 @@ After each run with an output directory it writes, as the ``output`` config
 section asks (``output.pictures``, ``output.animation``):
 
 * ``pictures/NN_<step>.png``: top and side views of the scene before the
-  plan, after each placement, and at the end;
+  plan, after each placement, and at the end (with ``output.heatmaps``, each
+  placement's top view shows where that placement's literals hold);
 * ``plan.html``: a self-contained 3D animation of the plan (plotly, with its
   JavaScript inlined, so it opens in a browser without network).
 """
@@ -17,6 +18,7 @@ from typing import TYPE_CHECKING
 from tampkit import hookimpl
 
 if TYPE_CHECKING:
+    from tampkit.components import PredicateModel
     from tampkit.model import Scene
     from tampkit.results import RunResult
     from tampkit.run_context import RunInfo
@@ -28,11 +30,13 @@ class Reporter:
     def __init__(self) -> None:
         self._scene: Scene | None = None
         self._options: dict[str, object] = {}
+        self._model: PredicateModel | None = None
 
     @hookimpl
     def tampkit_on_run_start(self, run: RunInfo) -> None:
         self._scene = run.scene
         self._options = dict(run.output)
+        self._model = run.predicates
 
     @hookimpl
     def tampkit_on_run_end(self, result: RunResult, output_dir: Path | None) -> None:
@@ -41,7 +45,9 @@ class Reporter:
         if self._options.get("pictures", True):
             from tampkit_plugins.report.pictures import draw_plan
 
-            draw_plan(self._scene, result.geometric_plan, output_dir / "pictures")
+            wanted = self._options.get("heatmaps", False) and self._model is not None and result.symbolic_plan
+            heatmaps = (self._model, result.symbolic_plan) if wanted else None
+            draw_plan(self._scene, result.geometric_plan, output_dir / "pictures", heatmaps)  # type: ignore[arg-type]
         if self._options.get("animation", True):
             from tampkit_plugins.report.animation import animate_plan
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import plotly.graph_objects as go
-from tampkit_plugins.report.shapes import colour, footprint
+from tampkit_plugins.report.shapes import colours, footprint
 
 from tampkit.model import GeometricPlan, GeometricState, Scene, Shape, WorldObject
 
@@ -35,11 +35,8 @@ def _prism(obj: WorldObject, state: GeometricState, shade: str) -> go.Mesh3d:
 
 
 def _meshes(scene: Scene, state: GeometricState) -> list[go.Mesh3d]:
-    meshes, cups = [], 0
-    for obj in scene.objects:
-        meshes.append(_prism(obj, state, colour(obj, cups)))
-        cups += obj.type == "cup"
-    return meshes
+    shades = colours(scene.objects)
+    return [_prism(obj, state, shades[obj.name]) for obj in scene.objects]
 
 
 def animate_plan(scene: Scene, plan: GeometricPlan, path: Path) -> Path:

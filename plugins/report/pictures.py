@@ -10,9 +10,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 import numpy.typing as npt
 from matplotlib.patches import Polygon, Rectangle
-from tampkit_plugins.report.shapes import colour, footprint
+from tampkit_plugins.report.shapes import colours, footprint
 
-from tampkit.model import GeometricPlan, GeometricState, PrimitiveKind, Scene
+from tampkit.components import PredicateModel
+from tampkit.mapping import literals_for, log_probability_at
+from tampkit.model import GeometricPlan, GeometricState, PrimitiveKind, Scene, SymbolicPlan, SymbolicState
 
 Heatmap = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], str]
 """x values, y values, probabilities (len(y), len(x)) and what they are the probability of."""
@@ -27,12 +29,11 @@ def draw_state(scene: Scene, state: GeometricState, title: str, path: Path, heat
         xs, ys, probabilities, label = heatmap
         image = top.pcolormesh(xs, ys, probabilities, shading="auto", vmin=0.0, vmax=1.0, cmap="viridis", zorder=0)
         figure.colorbar(image, ax=top, label=f"Pr{label}" if label.startswith("(") else label, shrink=0.8)
-    cups = 0
+    shades = colours(scene.objects)
     drawn = sorted(scene.objects, key=lambda o: state[o.name].position[2])
     for obj in drawn:
         pose = state[obj.name]
-        shade = colour(obj, cups)
-        cups += obj.type == "cup"
+        shade = shades[obj.name]
         outline = {"facecolor": "none", "edgecolor": "white", "lw": 0.8} if heatmap else {"facecolor": shade}
         if not (heatmap and obj.type == "table"):
             top.add_patch(Polygon(footprint(obj, pose), closed=True, **{"edgecolor": "black", "lw": 0.6, **outline}))
@@ -65,16 +66,50 @@ def _slug(text: str) -> str:
     return re.sub(r"[^a-z0-9]+", "_", text.lower()).strip("_")
 
 
-def draw_plan(scene: Scene, plan: GeometricPlan, directory: Path) -> list[Path]:
+def placement_heatmap(
+    model: PredicateModel,
+    scene: Scene,
+    state: GeometricState,
+    symbolic: SymbolicState,
+    moved: str,
+    resolution: int = 60,
+) -> Heatmap:
+    """``Pr`` of the literals that placing ``moved`` had to satisfy in ``symbolic``,
+    for ``moved`` at its height anywhere over the region of the non-table objects."""
+    literals = literals_for(model, scene, symbolic, [moved])
+    region = [o for o in scene.objects if o.type != "table" and o.name != moved] or list(scene.objects)
+    xs_all = [state[o.name].position[0] + s * o.size[0] / 2 for o in region for s in (-1, 1)]
+    ys_all = [state[o.name].position[1] + s * o.size[1] / 2 for o in region for s in (-1, 1)]
+    xs = np.linspace(min(xs_all) - 0.05, max(xs_all) + 0.05, resolution)
+    ys = np.linspace(min(ys_all) - 0.05, max(ys_all) + 0.05, resolution)
+    grid_x, grid_y = np.meshgrid(xs, ys)
+    height = np.full(grid_x.size, state[moved].position[2])
+    positions = np.column_stack([grid_x.ravel(), grid_y.ravel(), height])
+    probabilities = np.exp(log_probability_at(model, scene, state, literals, moved, positions)).reshape(grid_x.shape)
+    return xs, ys, probabilities, f"Pr of {moved}'s {len(literals)} literals"
+
+
+def draw_plan(
+    scene: Scene,
+    plan: GeometricPlan,
+    directory: Path,
+    heatmaps: tuple[PredicateModel, SymbolicPlan] | None = None,
+) -> list[Path]:
     """Write the initial scene, the scene after each placement and the final
-    scene as PNGs into ``directory``; return their paths."""
-    pictures = [(directory / "00_initial.png", plan.initial, "before the plan")]
+    scene as PNGs into ``directory``; return their paths. With ``heatmaps``
+    (the predicate model and the symbolic plan), each placement's picture
+    shows where its literals hold."""
+    paths = [draw_state(scene, plan.initial, "before the plan", directory / "00_initial.png")]
     for index, step in enumerate(plan.steps, start=1):
-        if step.primitive.kind is PrimitiveKind.MOVE:
-            name = f"{index:02d}_{_slug(str(step.action))}.png"
-            pictures.append((directory / name, step.state, f"after step {index}, {step.action}"))
+        if step.primitive.kind is not PrimitiveKind.MOVE:
+            continue
+        heatmap = None
+        if heatmaps is not None:
+            model, symbolic = heatmaps
+            moved = step.action.args[step.primitive.object_arg]
+            heatmap = placement_heatmap(model, scene, step.state, symbolic.states[index], moved)
+        path = directory / f"{index:02d}_{_slug(str(step.action))}.png"
+        paths.append(draw_state(scene, step.state, f"after step {index}, {step.action}", path, heatmap))
     final = plan.steps[-1].state if plan.steps else plan.initial
-    pictures.append((directory / "final.png", final, "at the end"))
-    for path, state, title in pictures:
-        draw_state(scene, state, title, path)
-    return [path for path, _, _ in pictures]
+    paths.append(draw_state(scene, final, "at the end", directory / "final.png"))
+    return paths

@@ -10,11 +10,15 @@ COLOURS = {"table": "#d9d4c7", "tray": "#a0785a", "saucer": "#c9b79c", "obstacle
 CUP_COLOURS = ("#2a7ab9", "#d1495b", "#3f9e4d", "#e09f3e", "#7b4fa0", "#1b998b")
 
 
-def colour(obj: WorldObject, index: int) -> str:
-    """The colour of an object: by type, cups each their own."""
-    if obj.type == "cup":
-        return CUP_COLOURS[index % len(CUP_COLOURS)]
-    return COLOURS.get(obj.type, "#8a8a8a")
+def colours(objects: tuple[WorldObject, ...]) -> dict[str, str]:
+    """The colour of each object: by type, and each cup its own, the same in every picture."""
+    cups = [o.name for o in objects if o.type == "cup"]
+    return {
+        o.name: CUP_COLOURS[cups.index(o.name) % len(CUP_COLOURS)]
+        if o.type == "cup"
+        else COLOURS.get(o.type, "#8a8a8a")
+        for o in objects
+    }
 
 
 def yaw(pose: Pose) -> float:
