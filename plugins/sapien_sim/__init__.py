@@ -7,6 +7,8 @@ imported when a simulator is built.
 
 from __future__ import annotations
 
+import warnings
+
 from tampkit_plugins.sapien_sim.params import SapienParams
 
 from tampkit import hookimpl
@@ -15,7 +17,10 @@ from tampkit.registry import ComponentRegistry
 
 
 def _build(context: ComponentContext) -> object:
-    from tampkit_plugins.sapien_sim.simulator import make_simulator
+    with warnings.catch_warnings():
+        # Physics needs no Vulkan; SAPIEN's fallback notice is noise on machines without a GPU.
+        warnings.filterwarnings("ignore", message="Failed to find system libvulkan")
+        from tampkit_plugins.sapien_sim.simulator import make_simulator
 
     return make_simulator(context)
 
