@@ -5,10 +5,9 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import matplotlib
-import matplotlib.pyplot as plt
 import numpy as np
 import numpy.typing as npt
+from matplotlib.figure import Figure
 from matplotlib.patches import Polygon, Rectangle
 from tampkit_plugins.report.shapes import colours, footprint
 
@@ -23,8 +22,8 @@ Heatmap = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np
 def draw_state(scene: Scene, state: GeometricState, title: str, path: Path, heatmap: Heatmap | None = None) -> Path:
     """Top and side views of ``state`` as a PNG at ``path``; with ``heatmap``,
     the top view shows that probability map under outlines of the objects."""
-    matplotlib.use("Agg")
-    figure, (top, side) = plt.subplots(1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [1.25, 1]})
+    figure = Figure(figsize=(11, 4.2))
+    top, side = figure.subplots(1, 2, gridspec_kw={"width_ratios": [1.25, 1]})
     if heatmap is not None:
         xs, ys, probabilities, label = heatmap
         image = top.pcolormesh(xs, ys, probabilities, shading="auto", vmin=0.0, vmax=1.0, cmap="viridis", zorder=0)
@@ -58,7 +57,6 @@ def draw_state(scene: Scene, state: GeometricState, title: str, path: Path, heat
     figure.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     figure.savefig(path, dpi=110)
-    plt.close(figure)
     return path
 
 
