@@ -5,7 +5,10 @@ the gripper's closing; the grasp is chosen so that every later placement of
 the object with it is reachable and collision-free (a grasp that cannot put
 the object down is useless). A move step lifts the object, plans a free
 motion to above its new place and lowers it; a release step opens the
-gripper and retreats along the tool axis.
+gripper and retreats along the tool axis. On a robot with several arms (Justin)
+each arm is planned with the others at home, so a release also takes the arm
+back home, and with ``arm: auto`` each object is grasped by the first arm,
+nearest shoulder first, whose grasp reaches every later placement of it.
 """
 
 from __future__ import annotations
@@ -155,7 +158,13 @@ class OmplMotionPlanner:
     def _candidates(self, name: str, pose: Pose, arm: Arm) -> list[GraspCandidate]:
         obj = self.scene.object(name)
         params = self.params
-        grasps = top_grasps(obj, params.top_grasp_yaws, params.top_grasp_depth)
+        yaws = list(params.top_grasp_yaws)
+        wrist = arm.open.upper[-1] - arm.open.lower[-1]
+        if wrist < 2.0 * math.pi:
+            # A parallel gripper turned half a turn about its approach axis holds the object the
+            # same way; a wrist that cannot turn a full circle may reach only one of the two.
+            yaws += [yaw + 180.0 for yaw in params.top_grasp_yaws]
+        grasps = top_grasps(obj, yaws, params.top_grasp_depth)
         if params.side_grasps:
             towards = pose_matrix(pose)[:3, 3] - self.robot.base.position
             local = pose_matrix(pose)[:3, :3].T @ towards
@@ -376,10 +385,18 @@ class OmplMotionPlanner:
         if retreat is None:
             message = f"step {index}: the hand cannot retreat from {held.name}"
             raise StepFailure(_failure("no_path", message, step=index, object=held.name, arm=arm.name))
+        path = retreat
+        if len(self.arms) > 1:
+            # Every arm but the one in use is planned around at its home: go back there.
+            problems: list[Failure] = []
+            home = self._free_path(index, held.name, arm, checker, retreat[-1], arm.home, problems)
+            if home is None:
+                raise StepFailure(problems[0])
+            path = np.vstack([retreat, home[1:]])
         self._held = None
-        self._q[arm.name] = retreat[-1]
+        self._q[arm.name] = path[-1]
         opened, closed = arm.spec.gripper_open, arm.spec.gripper_closed
-        return self._trajectory(arm, [(start, closed)] + [(q, opened) for q in retreat])
+        return self._trajectory(arm, [(start, closed)] + [(q, opened) for q in path])
 
     # --- helpers ------------------------------------------------------------------
 

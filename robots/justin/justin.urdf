@@ -1,9 +1,13 @@
 <?xml version="1.0"?>
-<!-- DLR Justin (simplified): a mobile base, a 4-joint torso (torso4 coupled to torso3; at rest the
-     body leans 0.3 rad towards the table), a fixed
+<!-- DLR Justin (simplified): a mobile base, a 4-joint torso (torso4 coupled to torso3), a fixed
      head and two 7-DOF LWR-style arms (upper arm 0.40 m, forearm 0.39 m, flange 0.10 m past
      joint 7) with parallel two-finger hands; written by hand from the public figures.
-     Collision geometry: primitives. -->
+     Collision geometry: primitives.
+     Working posture: the planner and the simulator keep the torso at rest (0 clipped to each
+     joint's limits). The joint origins are set so that rest is the posture for table work: the
+     lower torso leans 0.45 rad towards the table, the middle link 0.22 rad back from vertical, the
+     chest 0.3 rad forward (as torso3 = 0.7 rad would give with zero offsets; the torso3 and torso4
+     limits are kept as published, measured from this rest). -->
 <robot name="justin">
   <material name="grey"><color rgba="0.6 0.6 0.62 1"/></material>
   <material name="orange"><color rgba="1.0 0.45 0.0 1"/></material>
@@ -39,7 +43,7 @@
     <inertial><origin xyz="0 0 0.15" rpy="0 0 0"/><mass value="5"/><inertia ixx="0.05" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.05"/></inertial>
   </link>
   <joint name="torso3" type="revolute">
-    <origin xyz="0 0 0.3" rpy="0 0 0"/>
+    <origin xyz="0 0 0.3" rpy="0 -0.525 0"/>
     <parent link="torso_link2"/>
     <child link="torso_link3"/>
     <axis xyz="0 -1 0"/>
@@ -51,7 +55,7 @@
     <inertial><origin xyz="0 0 0.15" rpy="0 0 0"/><mass value="5"/><inertia ixx="0.05" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.05"/></inertial>
   </link>
   <joint name="torso4" type="revolute">
-    <origin xyz="0 0 0.3" rpy="0 -0.15 0"/>
+    <origin xyz="0 0 0.3" rpy="0 0.375 0"/>
     <parent link="torso_link3"/>
     <child link="torso_link4"/>
     <axis xyz="0 -1 0"/>
