@@ -1,11 +1,16 @@
 # The reverse mapping (Section 3): BFGS over the placed objects' positions, random restarts from
 # positive examples until Pr(S|G) >= target or the restart budget is spent; masks (Eqs. 7-8) for
 # geometric backtracking with a standard deviation of mask_scale x the moved object's size.
+# patience: restarts after the first valid solution below target; time_limit: seconds per request,
+# after which it ends as no_geometry so that the driver moves on to another plan.
 name: bfgs
 params:
   restarts: 30
   target: 0.95
-  max_iterations: 200
+  patience: 3
+  max_iterations: 60
+  gradient_tolerance: 1.0e-5
+  time_limit: 3.0
   mask_scale: 0.5
   mask_limit: 0.5
   penetration_weight: 100000.0

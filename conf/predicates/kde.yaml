@@ -12,6 +12,6 @@ params:
       bandwidth: 0.03
     touching:
       data: touching.csv
-      arg_types: [[cup], [cup, tray, saucer, table, obstacle]]
+      arg_types: [[cup], [cup, tray, saucer, table]]
       bandwidth: 0.01
       feature_weights: {t_z: 8.0}

@@ -27,8 +27,9 @@ from tampkit.model import Literal, Pose, WorldObject
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
 
-POSITION_UNIT = 0.01
-"""The optimiser's variables are positions in centimetres: gradients of order one help BFGS's first steps."""
+POSITION_UNIT = np.array([0.01, 0.01, 0.001])
+"""The optimiser's variables are positions in centimetres across and millimetres in height: contact
+(``touching``) is sharp in height, and similar curvatures along every variable keep BFGS well conditioned."""
 
 
 @dataclass(frozen=True)
@@ -186,7 +187,7 @@ class Objective:
         penetration, penetration_grad = self.contacts.penalty(positions)
         total += self.penetration_weight * penetration
         gradient += self.penetration_weight * penetration_grad
-        return total, gradient[self.placed].ravel() * POSITION_UNIT
+        return total, (gradient[self.placed] * POSITION_UNIT).ravel()
 
     def evaluate(self, variables: FloatArray) -> Evaluation:
         """The parts of the objective at ``variables`` (see :class:`Evaluation`), with the full model."""

@@ -21,13 +21,19 @@ import numpy.typing as npt
 from tampkit_plugins.bfgs.contact import ContactPairs, collisions
 from tampkit_plugins.bfgs.objective import Evaluation, LiteralGroup, Objective, constant_features
 from tampkit_plugins.bfgs.params import BfgsParams
+from tampkit_plugins.kde.labelling import Body, interpenetrate
 
 from tampkit.components import GeometryRequest, GeometryResult, PredicateModel, StageStatus
+from tampkit.features import TRANSLATION
 from tampkit.model import Failure, Literal, Pose, Stage, WorldObject
+from tampkit.timing import Deadline
 
 FloatArray = npt.NDArray[np.float64]
 
 NO_GEOMETRY = "no_geometry"
+
+DRAWS = 200
+"""Candidates drawn per object for an initial estimate (see ``_Setup._draw``)."""
 
 
 @runtime_checkable
@@ -100,8 +106,10 @@ class BfgsOptimiser:
         restarts = 0
         from scipy.optimize import minimize
 
+        own = Deadline.after(self.params.time_limit)
+        since_valid = 0
         for attempt in range(1, self.params.restarts + 1):
-            if request.deadline.expired:
+            if request.deadline.expired or own.expired or (best is not None and since_valid >= self.params.patience):
                 break
             restarts = attempt
             start = setup.initial_variables(rng)
@@ -110,9 +118,10 @@ class BfgsOptimiser:
                 start,
                 jac=True,
                 method="BFGS",
-                options={"maxiter": self.params.max_iterations, "gtol": 1e-5},
+                options={"maxiter": self.params.max_iterations, "gtol": self.params.gradient_tolerance},
             )
             candidate = setup.judge(result.x)
+            since_valid += best is not None
             if (
                 best_any is None
                 or candidate.evaluation.masked_log_probability > best_any.evaluation.masked_log_probability
@@ -127,7 +136,7 @@ class BfgsOptimiser:
         if best is not None:
             poses = setup.objective.poses(best.variables)
             return GeometryResult(StageStatus.OK, poses=poses, probability=math.exp(best.evaluation.log_probability))
-        details = {"restarts": restarts, "literals": [str(lit) for lit in request.literals]}
+        details: dict[str, object] = {"restarts": restarts, "literals": [str(lit) for lit in request.literals]}
         if best_any is not None:
             details.update(
                 best_probability=math.exp(best_any.evaluation.log_probability),
@@ -139,7 +148,8 @@ class BfgsOptimiser:
             failure = Failure(Stage.GEOMETRY, "timeout", f"out of time after {restarts} restarts", details)
             return GeometryResult(StageStatus.TIMEOUT, failure=failure)
         reason = _describe(best_any)
-        return _failure(f"no geometry for {', '.join(request.place)} after {restarts} restarts: {reason}", **details)
+        spent = f"{restarts} restarts" + (f" (its time limit of {self.params.time_limit:g} s)" if own.expired else "")
+        return _failure(f"no geometry for {', '.join(request.place)} after {spent}: {reason}", **details)
 
 
 def _describe(candidate: _Candidate | None) -> str:
@@ -213,6 +223,45 @@ class _Setup:
         return self.objective.variables(positions)
 
     def _draw(
+        self,
+        rng: np.random.Generator,
+        i: int,
+        options: Sequence[tuple[str, int]],
+        positions: dict[int, FloatArray],
+        model: PredicateModel,
+    ) -> FloatArray:
+        """A start for object ``i`` by importance resampling: :data:`DRAWS` candidates from
+        positive examples, of which one is drawn with probability proportional to the product
+        of its positive literals' probabilities (with the objects already placed), among those
+        that overlap no fixed or already drawn object (a cup may sit in the cup it nests in)."""
+        candidates = np.array([self._candidate(rng, i, options, positions, model) for _ in range(DRAWS)])
+        score = np.zeros(DRAWS)
+        for predicate, j in options:
+            other = positions.get(j, np.array(self.poses[j].position))
+            first, second = np.array([i]), np.array([j])
+            rows = np.repeat(constant_features(self.objects, self.poses, first, second), DRAWS, axis=0)
+            rows[:, TRANSLATION] = candidates - other
+            score += model.evaluate(predicate, rows).log_p
+        free = np.array([self._free(i, c, positions) for c in candidates])
+        if free.any():
+            score = np.where(free, score, -np.inf)
+        weights = np.exp(score - score.max())
+        chosen: FloatArray = candidates[int(rng.choice(DRAWS, p=weights / weights.sum()))]
+        return chosen
+
+    def _free(self, i: int, position: FloatArray, positions: dict[int, FloatArray]) -> bool:
+        body = Body.of(self.objects[i], Pose(tuple(position)))
+        for k, obj in enumerate(self.objects):
+            if k == i or (i, k) in self.nested or (k, i) in self.nested:
+                continue
+            if k in self.placed and k not in positions:
+                continue
+            where = Pose(tuple(positions[k])) if k in positions else self.poses[k]
+            if interpenetrate(body, Body.of(obj, where)):
+                return False
+        return True
+
+    def _candidate(
         self,
         rng: np.random.Generator,
         i: int,

@@ -11,18 +11,26 @@ class BfgsParams:
 
     ``restarts`` is the restart budget (each restart draws new initial poses
     from positive examples); the search stops early once ``Pr(S|G)`` reaches
-    ``target``. ``max_iterations`` bounds one BFGS run. ``mask_scale`` is the
+    ``target``, or ``patience`` restarts after the first valid solution below
+    it (the best valid one is returned). ``max_iterations`` bounds one BFGS run. ``mask_scale`` is the
     standard deviation of a backtracking mask (Eq. 7) as a fraction of the
     moved object's size; a solution counts as different from a masked one
     when no mask exceeds ``mask_limit`` there. ``penetration_weight`` weighs
     the squared depth (metres) by which objects interpenetrate;
     ``collision_margin`` is how deep (metres) contact may press in before
-    FCL calls it a collision.
+    FCL calls it a collision. ``gradient_tolerance`` ends a BFGS run once the
+    gradient (in nats per centimetre) is that small. ``time_limit`` caps one
+    request's seconds (besides the run's deadline): when it is spent the
+    request ends as ``no_geometry`` with the restarts done so far, so a plan
+    whose geometry keeps failing gives way to the next plan quickly.
     """
 
     restarts: int = 30
     target: float = 0.95
+    patience: int = 3
     max_iterations: int = 200
+    gradient_tolerance: float = 1.0e-5
+    time_limit: float = 60.0
     mask_scale: float = 0.5
     mask_limit: float = 0.5
     penetration_weight: float = 1.0e5

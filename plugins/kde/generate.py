@@ -52,7 +52,7 @@ class PredicateTarget:
 
 PAPER_TARGETS = {
     "above": PredicateTarget(328, 1672, ("cup", "tray", "saucer")),
-    "touching": PredicateTarget(384, 1872, ("cup", "tray", "saucer", "table", "obstacle")),
+    "touching": PredicateTarget(384, 1872, ("cup", "tray", "saucer", "table")),
 }
 """The paper's dataset sizes (Section 5)."""
 
@@ -212,12 +212,15 @@ def _draw(rng: np.random.Generator, modes: dict[str, float]) -> str:
 
 
 OBSTACLES = (
-    ((0.10, 0.10, 0.06), Shape.BOX),
-    ((0.06, 0.06, 0.12), Shape.BOX),
-    ((0.16, 0.06, 0.08), Shape.BOX),
-    ((0.07, 0.07, 0.10), Shape.CYLINDER),
+    ((0.10, 0.10, 0.05), Shape.BOX),
+    ((0.40, 0.10, 0.04), Shape.BOX),
+    ((0.40, 0.16, 0.04), Shape.BOX),
+    ((0.40, 0.18, 0.04), Shape.BOX),
+    ((0.05, 0.12, 0.04), Shape.BOX),
+    ((0.04, 0.10, 0.04), Shape.BOX),
 )
-"""The clutter put on trays: the sizes and shapes of the fixed objects of the cluttered trays."""
+"""The clutter put on trays: the sizes and shapes of the fixed objects of the cluttered trays
+(``conf/scene/tray_b.yaml`` to ``tray_f.yaml``: a block, walls across the tray, posts)."""
 
 
 def _obstacle(rng: np.random.Generator, index: int) -> WorldObject:
@@ -237,7 +240,8 @@ def natural_scene(rng: np.random.Generator, spec: GeneratorSpec) -> _Scene | Non
         for index in range(int(rng.choice(4, p=[0.4, 0.25, 0.2, 0.15]))):
             obstacle = _obstacle(rng, index + 1)
             for _ in range(20):
-                ox, oy = _in_footprint(rng, scene, "tray", max(obstacle.size[:2]) / 2)
+                free_x, free_y = (max(t - o, 0.0) / 2 for t, o in zip(TRAY.size[:2], obstacle.size[:2], strict=False))
+                ox, oy = x + rng.uniform(-free_x, free_x), y + rng.uniform(-free_y, free_y)
                 pose = Pose((ox, oy, _top(scene, "tray")))
                 if scene.fits(obstacle, pose):
                     scene.add(obstacle, pose)
