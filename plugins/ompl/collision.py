@@ -136,6 +136,9 @@ class CollisionChecker:
     ) -> None:
         self.kinematics = kinematics
         self.obstacles = tuple(obstacles)
+        self._held = held
+        self._held_ignores = tuple(held_ignores)
+        self._ignored_self_pairs = tuple(ignored_self_pairs)
         model = kinematics.model
         moving = kinematics.moving_links
         self._shapes: list[tuple[str, int, FloatArray, float, fcl.CollisionObject]] = []
@@ -165,6 +168,16 @@ class CollisionChecker:
                 if obstacle.name in ignored_obstacles:
                     self._world_mask[-1, m] = False
         self._build_self_pairs(model, held, set(ignored_self_pairs))
+
+    def with_obstacles(self, obstacles: Iterable[Obstacle]) -> CollisionChecker:
+        """The same arm, held object and exclusions among other obstacles."""
+        return CollisionChecker(
+            self.kinematics,
+            obstacles,
+            held=self._held,
+            held_ignores=self._held_ignores,
+            ignored_self_pairs=self._ignored_self_pairs,
+        )
 
     def _build_self_pairs(self, model: RobotModel, held: HeldObject | None, ignored: set[frozenset[str]]) -> None:
         excluded = adjacent_pairs(model) | ignored

@@ -19,7 +19,10 @@ class OmplParams:
     ``approach_distance`` along the tool axis and lifts and lowers objects
     ``lift_distance`` vertically, in ``straight_steps`` Cartesian steps.
     ``fixed_joints`` sets joints that are never planned (a torso), which
-    otherwise rest at 0 clipped to their limits.
+    otherwise rest at 0 clipped to their limits. Free motions keep
+    ``clearance`` metres from the movable objects they do not handle (the
+    simulator counts a touch within a millimetre); where the start or goal is
+    closer than that, the motion is planned without it.
     """
 
     planner: str = "RRTConnect"
@@ -40,3 +43,4 @@ class OmplParams:
     velocity_scale: float = 0.5
     gripper_time: float = 0.5
     fixed_joints: dict[str, float] = field(default_factory=dict)
+    clearance: float = 0.01

@@ -269,6 +269,9 @@ class OmplMotionPlanner:
         problems: list[Failure],
     ) -> FloatArray | None:
         params = self.params
+        padded = self._padded(checker, name)
+        if padded.valid(np.vstack([start, goal])).all():
+            checker = padded
         result = self.paths.plan(
             checker,
             start,
@@ -400,6 +403,13 @@ class OmplMotionPlanner:
 
     # --- helpers ------------------------------------------------------------------
 
+    def _padded(self, checker: CollisionChecker, name: str) -> CollisionChecker:
+        """``checker`` with every movable object but ``name`` grown by ``clearance``."""
+        grow = self.params.clearance
+        movable = {o.name for o in self.scene.movable} - {name}
+        obstacles = [_grown(o, grow) if o.name in movable else o for o in checker.obstacles]
+        return checker.with_obstacles(obstacles)
+
     def _start_in_collision(self, index: int, name: str, checker: CollisionChecker, q: FloatArray) -> Failure:
         pairs = checker.collisions(q)
         within = bool(checker.kinematics.within_limits(q)[0])
@@ -482,6 +492,15 @@ def _gripper_links(arm: Arm) -> set[str]:
     links = {model.joints[j].child for j in arm.spec.gripper_joints}
     links |= {model.joints[j].parent for j in arm.spec.gripper_joints}
     return links | {arm.spec.tool_link}
+
+
+def _grown(obstacle: Obstacle, by: float) -> Obstacle:
+    """``obstacle`` grown by ``by`` on every side."""
+    if obstacle.kind == "box":
+        dims = tuple(d + 2.0 * by for d in obstacle.dims)
+    else:
+        dims = (obstacle.dims[0] + by, obstacle.dims[1] + 2.0 * by)
+    return Obstacle(obstacle.name, obstacle.kind, dims, obstacle.centre)
 
 
 def _overlaps(a: Obstacle, b: Obstacle) -> bool:

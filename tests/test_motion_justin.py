@@ -1,0 +1,41 @@
+"""The ``ompl`` motion planner with Justin: the working posture reaches the tray scenes, and
+with ``arm: auto`` the cups of the row are grasped by the left arm."""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+from typing import Any
+
+import pytest
+from data import motion_plans
+from tampkit_plugins.ompl import build
+from tampkit_plugins.ompl.params import OmplParams
+
+from tampkit.components import ComponentContext, MotionRequest, StageStatus
+from tampkit.model import Pose, Scene
+
+
+def _plan(scene: Scene, robot: Any, plan: Any) -> Any:
+    planner = build(ComponentContext(asdict(OmplParams()), scene, robot, 0))
+    return planner.plan(MotionRequest(plan))
+
+
+def _arms(result: Any) -> list[str]:
+    return [step.trajectory.joint_names[0].split("_")[0] for step in result.plan.steps]
+
+
+@pytest.mark.slow
+def test_justin_plans_four_cups_onto_the_tray_and_parks_the_arm() -> None:
+    scene, robot = motion_plans.load("tray_a", "justin")
+    result = _plan(scene, robot, motion_plans.tray_plan(scene))
+    assert result.status is StageStatus.OK, result.failure
+    arm = robot.arm(_arms(result)[0])
+    for step in result.plan.steps[2::3]:
+        assert step.trajectory.waypoints[-1][: len(arm.home)] == pytest.approx(arm.home)
+
+
+def test_auto_picks_the_left_arm_for_a_cup_of_the_row() -> None:
+    scene, robot = motion_plans.load("tray_a", "justin", ["scene.cups=1"])
+    left = _plan(scene, robot, motion_plans.pick_and_place(scene, {"cup1": Pose((-0.07, 0.07, 0.74))}))
+    assert left.status is StageStatus.OK, left.failure
+    assert set(_arms(left)) == {"left"}
