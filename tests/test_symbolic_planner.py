@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import pytest
@@ -183,10 +184,22 @@ def test_no_time_left_is_a_timeout(planner: FastDownwardPlanner) -> None:
 
 
 def test_the_memory_bound_is_a_typed_failure() -> None:
-    planner = FastDownwardPlanner(FastDownwardParams(memory_limit_mb=45))
+    # The translator needs about 45 MB of address space for 16 cups.
+    planner = FastDownwardPlanner(FastDownwardParams(memory_limit_mb=32))
     result = planner.plan(SymbolicPlanRequest(problem(16, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")))
     assert result.status is StageStatus.FAILED and result.failure is not None
     assert result.failure.reason == "memory_limit"
+    assert "out of memory" in result.failure.details["log"]
+
+
+def test_the_time_bound_is_a_timeout() -> None:
+    # Translating 40 cups takes seconds.
+    planner = FastDownwardPlanner(FastDownwardParams(time_limit=0.3))
+    start = time.perf_counter()
+    result = planner.plan(SymbolicPlanRequest(problem(40, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")))
+    assert result.status is StageStatus.TIMEOUT and result.failure is not None
+    assert result.failure.reason == "time_limit"
+    assert time.perf_counter() - start < 3.0
 
 
 def test_no_files_are_left_in_the_working_directory(
@@ -232,3 +245,13 @@ def test_a_malformed_domain_is_an_input_error_with_file_and_line(planner: FastDo
         planner.plan(SymbolicPlanRequest(prob))
     reported = int(str(error.value).split("broken.pddl:")[1].split(":")[0])
     assert abs(reported - line) <= 1
+
+
+def test_the_fork_server_is_restarted_when_it_dies() -> None:
+    planner = FastDownwardPlanner(FastDownwardParams())
+    solve(planner, problem(1, NO_CUP_ON_TABLE))
+    process = planner.engine._server._process
+    assert process is not None
+    process.kill()
+    process.wait()
+    assert sorted(moves(solve(planner, problem(2, NO_CUP_ON_TABLE)))) == ["(move cup1 tray)", "(move cup2 tray)"]

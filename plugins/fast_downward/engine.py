@@ -1,5 +1,6 @@
-"""unified-planning's Fast Downward and SymK engines, bounded in memory and time,
-with their intermediate files kept out of the working directory."""
+"""unified-planning's SymK engine, bounded in memory and time, with its
+intermediate files kept out of the working directory. (Fast Downward itself
+runs without its driver: :mod:`tampkit_plugins.fast_downward.downward`.)"""
 
 from __future__ import annotations
 
@@ -7,12 +8,11 @@ import os
 from typing import Any
 
 from unified_planning.engines import PlanGenerationResultStatus as Status
-from up_fast_downward import FastDownwardPDDLPlanner
 from up_symk import SymKPDDLPlanner
 
 
 def _driver_options(plan_filename: str, memory_limit_mb: int, time_limit: float) -> list[str]:
-    """Options of the Fast Downward driver (SymK's is the same): the translator's
+    """Options of SymK's driver (Fast Downward's): the translator's
     output goes beside the plan file, in unified-planning's temporary directory,
     and the whole planner is bounded."""
     return [
@@ -23,24 +23,6 @@ def _driver_options(plan_filename: str, memory_limit_mb: int, time_limit: float)
         "--overall-time-limit",
         f"{max(1, round(time_limit))}s",
     ]
-
-
-class BoundedFastDownward(FastDownwardPDDLPlanner):  # type: ignore[misc]
-    """Fast Downward with a search configuration (spaces removed: the engine
-    splits it at whitespace), translator options and bounds."""
-
-    def __init__(self, *, search: str, translate_options: list[str], memory_limit_mb: int) -> None:
-        super().__init__(
-            fast_downward_search_config="".join(search.split()),
-            fast_downward_translate_options=translate_options,
-            log_level="warning",
-        )
-        self.memory_limit_mb = memory_limit_mb
-        self.time_limit = 60.0
-
-    def _base_cmd(self, plan_filename: str) -> list[str]:
-        options = _driver_options(plan_filename, self.memory_limit_mb, self.time_limit)
-        return [*super()._base_cmd(plan_filename), *options]
 
 
 class BoundedSymk(SymKPDDLPlanner):  # type: ignore[misc]
