@@ -316,10 +316,13 @@ def _groups(
     """The literals grouped by predicate, with their constant features and masks.
 
     A mask (Eq. 7) is kept per predicate: every rejected solution in
-    ``request.avoid`` contributes, for each positive literal about a placed
-    object, the translation it had there; it then masks that translation for
-    every literal of the predicate whose objects have the same sizes, so a
-    place found not to fit is avoided by every cup.
+    ``request.avoid`` contributes, for each positive literal relating a placed
+    object to a fixed one, the translation it had there; it then masks that
+    translation for every literal of the predicate whose objects have the same
+    sizes, so a place found not to fit is avoided by every cup. Literals
+    between two placed objects make no mask: their translation says how the
+    objects stand to each other (a cup nested in another always has the same
+    one), not where, and masking it would forbid every other nest as well.
     """
     placed = set(request.place)
     by_predicate: dict[str, list[Literal]] = {}
@@ -376,7 +379,7 @@ def _mask_centres(
             args = lit.atom.args
             if (
                 not lit.positive
-                or not placed.intersection(args)
+                or len(placed.intersection(args)) != 1
                 or not all(a in rejected or a in request.fixed for a in args)
             ):
                 continue

@@ -161,7 +161,8 @@ def _place_cup(rng: np.random.Generator, scene: _Scene, cup: WorldObject, mode: 
         ox, oy, oz = scene.poses[other].position
         if mode == "nested":
             angle, offset = rng.uniform(0, 2 * math.pi), rng.uniform(0, 0.003)
-            x, y, z = ox + offset * math.cos(angle), oy + offset * math.sin(angle), oz + NEST_RISE
+            rise = NEST_RISE + rng.uniform(0.0, CONTACT_GAP / 2)
+            x, y, z = ox + offset * math.cos(angle), oy + offset * math.sin(angle), oz + rise
         elif mode == "held_over_cup":
             angle, offset = rng.uniform(0, 2 * math.pi), rng.uniform(0, 0.8 * radius)
             x, y, z = (
