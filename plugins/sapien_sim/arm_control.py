@@ -1,5 +1,10 @@
 """Driving the robot articulation: joint drives that follow trajectories,
-grippers that close and open, and the attachment of a grasped object."""
+grippers that close and open, and the attachment of a grasped object.
+
+SAPIEN's URDF loader ignores ``<mimic>``: a coupled joint (Justin's torso4,
+which follows torso3) loads as an independent joint. The control keeps it at
+``multiplier * leader + offset`` itself, as the motion planner's kinematics
+does, so the simulated robot stands in the posture that was planned."""
 
 from __future__ import annotations
 
@@ -10,6 +15,7 @@ import numpy.typing as npt
 import sapien
 import sapien.physx as physx
 from tampkit_plugins.sapien_sim.params import SapienParams
+from tampkit_plugins.sapien_sim.urdf import Mimic, mimic_joints
 
 from tampkit.errors import InputError
 from tampkit.model import Trajectory
@@ -65,9 +71,15 @@ class TrajectoryProfile:
 
 
 def check_robot(articulation: physx.PhysxArticulation, spec: RobotSpec) -> None:
-    """Raise :class:`InputError` when the URDF lacks a joint or link the robot config names."""
+    """Raise :class:`InputError` when the URDF lacks a joint or link the robot config names,
+    or couples a joint to one that does not move."""
     joints = {j.name for j in articulation.active_joints}
     links = {link.name for link in articulation.links}
+    for mimic in mimic_joints(spec.urdf):
+        if mimic.joint in joints and mimic.leader not in joints:
+            raise InputError(
+                f"robot URDF {spec.urdf}: joint {mimic.joint!r} mimics {mimic.leader!r}, which is not a moving joint"
+            )
     for arm in spec.arms:
         for joint in (*arm.joints, *arm.gripper_joints):
             if joint not in joints:
@@ -92,6 +104,10 @@ class ArmControl:
         self._index = {j.name: i for i, j in enumerate(articulation.active_joints)}
         self._links = {link.name: link for link in articulation.links}
         self.gripper_joints = frozenset(name for arm in spec.arms for name in arm.gripper_joints)
+        self._mimics: dict[str, list[Mimic]] = {}
+        for mimic in mimic_joints(spec.urdf):
+            if mimic.joint in self._joints:
+                self._mimics.setdefault(mimic.leader, []).append(mimic)
         for name, joint in self._joints.items():
             if name in self.gripper_joints:
                 joint.set_drive_property(_GRIPPER_STIFFNESS, _GRIPPER_DAMPING, params.gripper_force, "force")
@@ -101,7 +117,8 @@ class ArmControl:
 
     def reset(self, positions: dict[str, float]) -> None:
         """Put every arm at the given positions (home where not given), grippers
-        open, every other joint (a torso, say) at 0 within its limits, at rest."""
+        open, every other joint (a torso, say) at 0 within its limits and every
+        coupled joint where its ``<mimic>`` puts it, at rest."""
         qpos = np.asarray(self.articulation.qpos, dtype=np.float64)
         for name, joint in self._joints.items():
             lower, upper = joint.limits[0]
@@ -111,6 +128,9 @@ class ArmControl:
                 qpos[self._index[name]] = positions.get(name, home)
             for name in arm.gripper_joints:
                 qpos[self._index[name]] = arm.gripper_open
+        for leader, mimics in self._mimics.items():
+            for mimic in mimics:
+                qpos[self._index[mimic.joint]] = mimic.multiplier * qpos[self._index[leader]] + mimic.offset
         self.articulation.set_qpos(qpos)
         self.articulation.set_qvel(np.zeros_like(qpos))
         for name, joint in self._joints.items():
@@ -132,6 +152,10 @@ class ArmControl:
             joint = self._joints[name]
             joint.set_drive_target(float(position))
             joint.set_drive_velocity_target(float(velocity))
+            for mimic in self._mimics.get(name, ()):
+                follower = self._joints[mimic.joint]
+                follower.set_drive_target(float(mimic.multiplier * position + mimic.offset))
+                follower.set_drive_velocity_target(float(mimic.multiplier * velocity))
 
     def positions(self, names: tuple[str, ...]) -> FloatArray:
         """The current positions of the named joints."""

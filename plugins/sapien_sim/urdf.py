@@ -9,12 +9,49 @@ from __future__ import annotations
 
 import tempfile
 import xml.etree.ElementTree as ET
+from dataclasses import dataclass
 from pathlib import Path
 
 import sapien
 import sapien.physx as physx
 
 from tampkit.errors import InputError
+
+
+@dataclass(frozen=True)
+class Mimic:
+    """A joint coupled to another: its position is ``multiplier * leader + offset``."""
+
+    joint: str
+    leader: str
+    multiplier: float
+    offset: float
+
+
+def mimic_joints(path: Path) -> tuple[Mimic, ...]:
+    """The ``<mimic>`` couplings of the URDF at ``path`` (SAPIEN's loader ignores them).
+
+    Raises :class:`InputError` naming the file and joint when one is malformed.
+    """
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as error:
+        raise InputError(f"robot URDF {path}: {error}") from error
+    couplings = []
+    for joint in root.iter("joint"):
+        element = joint.find("mimic")
+        if element is None:
+            continue
+        name, leader = joint.get("name", ""), element.get("joint")
+        if not leader:
+            raise InputError(f"robot URDF {path}: joint {name!r}: <mimic> names no joint")
+        try:
+            multiplier = float(element.get("multiplier", "1"))
+            offset = float(element.get("offset", "0"))
+        except ValueError as error:
+            raise InputError(f"robot URDF {path}: joint {name!r}: bad <mimic> number: {error}") from error
+        couplings.append(Mimic(name, leader, multiplier, offset))
+    return tuple(couplings)
 
 
 def stripped_urdf(path: Path) -> str:
