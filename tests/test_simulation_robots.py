@@ -1,15 +1,21 @@
 """The SAPIEN simulator with the bundled robots: the KUKA KR5 executes 4-cup
-plans in tray_a (hand-made, and planned by the ompl plugin), and Justin's URDF
-loads as an articulation."""
+plans in tray_a (hand-made, and planned by the ompl plugin); Justin's URDF
+loads as an articulation that stands where the planner's kinematics puts it
+(its coupled torso joint included), and executes a 2-cup plan of the ompl planner."""
 
 from __future__ import annotations
 
 from dataclasses import asdict
 
+import numpy as np
+import pytest
 from data import kuka_plans, motion_plans
 from tampkit_plugins.ompl import build as build_motion_planner
 from tampkit_plugins.ompl.params import OmplParams
+from tampkit_plugins.sapien_sim.arm_control import ArmControl
+from tampkit_plugins.sapien_sim.params import SapienParams
 from tampkit_plugins.sapien_sim.simulator import make_simulator
+from tampkit_plugins.sapien_sim.world import build_world
 
 from tampkit.components import ComponentContext, MotionRequest, SimulationRequest, StageStatus
 from tampkit.loading import robot_from_config, scene_from_config
@@ -32,6 +38,33 @@ def test_justin_loads_with_both_arms_and_grippers() -> None:
     robot = robot_from_config(config.robot)
     simulator = make_simulator(ComponentContext({}, scene_from_config(config.scene), robot, seed=0))
     assert {arm.name for arm in simulator.robot.arms} == {"left", "right"}
+
+
+def test_simulated_justin_puts_its_hands_where_the_planner_computes_them() -> None:
+    scene, robot = motion_plans.load("tray_a", "justin", ["scene.cups=1"])
+    planner = build_motion_planner(ComponentContext(asdict(OmplParams()), scene, robot, seed=0))
+    world = build_world(scene, robot, SapienParams())
+    control = ArmControl(world.robot, robot, SapienParams())
+    rng = np.random.default_rng(0)
+    for arm in planner.arms:
+        for q in rng.uniform(arm.open.lower, arm.open.upper, size=(3, len(arm.home))):
+            control.reset(dict(zip(arm.spec.joints, q, strict=True)))
+            planned = arm.open.tool(q)[0]
+            simulated = control.tool_pose(arm.spec).to_transformation_matrix()
+            assert np.allclose(simulated, planned, atol=1e-4), arm.name
+
+
+@pytest.mark.slow
+def test_justin_executes_a_two_cup_tray_plan_of_the_ompl_planner() -> None:
+    scene, robot = motion_plans.load("tray_a", "justin", ["scene.cups=2"])
+    planner = build_motion_planner(ComponentContext(asdict(OmplParams()), scene, robot, seed=0))
+    motion = planner.plan(MotionRequest(motion_plans.tray_plan(scene, cups=2)))
+    assert motion.status is StageStatus.OK, motion.failure
+    result = make_simulator(ComponentContext({}, scene, robot, seed=0)).simulate(SimulationRequest(motion.plan))
+    assert result.status is StageStatus.OK, result.failure
+    for name in ("cup1", "cup2"):
+        planned, simulated = motion.plan.steps[-1].state[name].position, result.states[-1][name].position
+        assert max(abs(a - b) for a, b in zip(planned, simulated, strict=True)) < 0.02
 
 
 def test_trajectories_of_the_ompl_planner_that_drive_the_gripper_execute_cleanly() -> None:
