@@ -1,4 +1,4 @@
-"""Benchmark of the ``ompl`` motion planner on the tray scenes with the KUKA.
+"""Benchmark of the ``ompl`` motion planner on the tray scenes with the KUKA and with Justin.
 
 Compares, in the same run:
 
@@ -7,7 +7,9 @@ Compares, in the same run:
   tests every pair, one configuration at a time (the answers must agree);
 * the median solve per free motion (OMPL call, or direct connection) for
   RRTConnect against RRT;
-* a whole 4-cup plan (tray_a) end to end.
+* a whole 4-cup plan (tray_a) end to end;
+* for Justin (``arm: auto``, two 7-DOF arms), the median solve per free motion
+  with RRTConnect and the whole 4-cup plan of tray_a.
 
 Targets (issue 6): >= 20,000 checks/s, <= 50 ms median per motion, <= 3 s per
 4-cup plan. The last line of output is JSON.
@@ -123,9 +125,9 @@ def validity_rates(samples: int = 20000) -> dict[str, float]:
     }
 
 
-def motion_solves(planner_name: str, scene_name: str) -> tuple[list[float], str]:
+def motion_solves(planner_name: str, scene_name: str, robot_name: str = "kuka") -> tuple[list[float], str]:
     """Seconds per free motion of the tray plan (cups onto the tray) for one OMPL planner, and how the plan ended."""
-    scene, robot = load(scene_name)
+    scene, robot = load(scene_name, robot_name)
     planner = build(ComponentContext({**asdict(OmplParams()), "planner": planner_name}, scene, robot, 0))
     times: list[float] = []
     original = JointSpacePlanner.plan
@@ -143,8 +145,9 @@ def motion_solves(planner_name: str, scene_name: str) -> tuple[list[float], str]
     return times, result.status.value if result.failure is None else result.failure.reason
 
 
-def whole_plan(repeats: int = 3) -> list[float]:
-    scene, robot = load("tray_a")
+def whole_plan(robot_name: str = "kuka", repeats: int = 3) -> list[float]:
+    """Seconds to plan the 4-cup tray_a plan, once per seed."""
+    scene, robot = load("tray_a", robot_name)
     seconds = []
     for seed in range(repeats):
         planner = build(ComponentContext(asdict(OmplParams()), scene, robot, seed))
@@ -166,6 +169,16 @@ def main() -> None:
     plans = whole_plan()
     figures["four_cup_plan_s"] = statistics.median(plans)
     figures["four_cup_plan_s_max"] = max(plans)
+    times, outcome = motion_solves("RRTConnect", "tray_a", "justin")
+    plans = whole_plan("justin")
+    figures["justin"] = {
+        "plan": outcome,
+        "median_motion_s": statistics.median(times),
+        "max_motion_s": max(times),
+        "motions": len(times),
+        "four_cup_plan_s": statistics.median(plans),
+        "four_cup_plan_s_max": max(plans),
+    }
     figures["targets"] = {"checks_per_s": 20000, "median_motion_s": 0.05, "four_cup_plan_s": 3.0}
     print(json.dumps(figures))
 

@@ -1,4 +1,4 @@
-"""Benchmark of the SAPIEN simulator: 4-cup plans of the KUKA KR5 in tray_a.
+"""Benchmark of the SAPIEN simulator: 4-cup plans of the KUKA KR5 and of Justin in tray_a.
 
 Two plans of 12 steps: ``nested`` grasps, moves and releases four cups onto
 the tray as two nested pairs (trajectories from inverse kinematics; see
@@ -9,8 +9,9 @@ with the settings a user would pick otherwise: SAPIEN's own defaults (a 10 ms
 step, 10/1 solver iterations) and a fine 1 ms step, both checking contacts
 every step; and tampkit's settings with a friction-only grasp. For each: wall
 time, the outcome, and how well the physics kept the plan (the nested cups'
-offset, the worst final pose error). Target (issue 7): at most 10 s on 2
-cores.
+offset, the worst final pose error). ``justin_ompl`` is the same tray plan
+for Justin (``arm: auto``) planned by the ompl planner, simulated with
+tampkit's settings only. Target (issue 7): at most 10 s on 2 cores.
 
     .venv/bin/python benchmarks/bench_simulation.py [--repeats N]
 
@@ -109,15 +110,21 @@ def main() -> None:
         for name, params in SETTINGS.items():
             results[plan_name][name] = measure(scene, robot, plan, params, args.repeats)
             print(f"{plan_name:7s} {name:16s} {json.dumps(results[plan_name][name])}")
+    scene, robot = motion_plans.load("tray_a", "justin")
+    plans["justin_ompl"] = ompl_plan(scene, robot)
+    results["justin_ompl"] = {"tampkit": measure(scene, robot, plans["justin_ompl"], {}, args.repeats)}
+    print(f"justin_ompl tampkit          {json.dumps(results['justin_ompl']['tampkit'])}")
     ours = [results[p]["tampkit"] for p in plans]
     summary = {
         "benchmark": "simulation",
-        "plans": "kuka tray_a, 4 cups, 12 steps: nested (two stacks, IK) and ompl (side by side)",
+        "plans": "tray_a, 4 cups, 12 steps: kuka nested (two stacks, IK), kuka ompl and justin_ompl (side by side)",
         "target_s": TARGET_SECONDS,
         "tampkit_s": {p: results[p]["tampkit"]["wall_s"] for p in plans},
         "meets_target": all(r["status"] == "ok" and r["wall_s"] <= TARGET_SECONDS for r in ours),
         "speedup_vs_fine_step": {
-            p: round(results[p]["fine_step"]["wall_s"] / results[p]["tampkit"]["wall_s"], 2) for p in plans
+            p: round(results[p]["fine_step"]["wall_s"] / results[p]["tampkit"]["wall_s"], 2)
+            for p in plans
+            if "fine_step" in results[p]
         },
         "results": results,
     }
