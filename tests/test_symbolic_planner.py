@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 from omegaconf import OmegaConf
+from tampkit_plugins.fast_downward.compile import constrain
 from tampkit_plugins.fast_downward.params import FastDownwardParams
 from tampkit_plugins.fast_downward.planner import FastDownwardPlanner
 
@@ -255,3 +256,35 @@ def test_the_fork_server_is_restarted_when_it_dies() -> None:
     process.kill()
     process.wait()
     assert sorted(moves(solve(planner, problem(2, NO_CUP_ON_TABLE)))) == ["(move cup1 tray)", "(move cup2 tray)"]
+
+
+def nestings(plan: SymbolicPlan) -> int:
+    return sum(a.name == "stack" for a in plan.actions)
+
+
+def test_backtracking_nests_one_cup_at_a_time(planner: FastDownwardPlanner) -> None:
+    """As the paper's symbolic backtracking: after the individual placement, the
+    cheapest alternatives (stacking costs more) nest a single cup, not a tower."""
+    prob = problem(4, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")
+    plans = [solve(planner, prob)]
+    assert nestings(plans[0]) == 0
+    failure = Failure(
+        Stage.GEOMETRY, "no_geometry", "no room", {"state": 12, "objects": ["cup1", "cup2", "cup3", "cup4"]}
+    )
+    for _ in range(3):
+        plan = planner.plan(SymbolicPlanRequest(prob, tuple(plans), (failure,))).plan
+        assert plan is not None and nestings(plan) == 1
+        plans.append(plan)
+    finals = {frozenset(p.states[-1].restricted_to(["above", "touching"]).atoms) for p in plans}
+    assert len(finals) == len(plans)
+
+
+def test_the_check_phase_keeps_the_action_costs(planner: FastDownwardPlanner) -> None:
+    prob = problem(2, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")
+    first = solve(planner, prob)
+    task = planner.task(SymbolicPlanRequest(prob, (first,)))
+    constrained = constrain(task.problem, task.patterns, planner.placements)
+    (metric,) = constrained.quality_metrics
+    costs = {a.name: metric.get_action_cost(a).constant_value() for a in constrained.actions}
+    assert costs["stack"] == 2 and costs["move"] == costs["grasp"] == 1
+    assert all(cost == 0 for name, cost in costs.items() if name.startswith("tampkit_"))

@@ -35,6 +35,7 @@ def constrain(problem: Problem, patterns: Sequence[Pattern], placements: Placeme
     """A copy of ``problem`` whose plans end outside every pattern."""
     result = problem.clone()
     em = result.environment.expression_manager
+    costs = _action_costs(problem)
     done = upm.Fluent(f"{PREFIX}done", environment=result.environment)
     result.add_fluent(done, default_initial_value=False)
     moved = _moved_fluents(result, placements) if any(p.moved is not None for p in patterns) else {}
@@ -65,7 +66,29 @@ def constrain(problem: Problem, patterns: Sequence[Pattern], placements: Placeme
             result.add_action(action)
         result.add_goal(differs())
     result.add_goal(done())
+    if costs is not None:
+        _set_action_costs(result, costs)
     return result
+
+
+def _action_costs(problem: Problem) -> dict[str, Any] | None:
+    """The cost of each action of ``problem`` by name, if it minimises action costs."""
+    metrics = [m for m in problem.quality_metrics if isinstance(m, upm.MinimizeActionCosts)]
+    if not metrics:
+        return None
+    return {action.name: metrics[0].get_action_cost(action) for action in problem.actions}
+
+
+def _set_action_costs(problem: Problem, costs: dict[str, Any]) -> None:
+    """Minimise ``costs`` (by action name) over ``problem``'s actions; the
+    bookkeeping actions cost nothing. The metric must be rebuilt: it is keyed by
+    action, and an action with a precondition added is a different action."""
+    zero = problem.environment.expression_manager.Int(0)
+    problem.clear_quality_metrics()
+    metric = upm.MinimizeActionCosts(
+        {action: costs.get(action.name, zero) for action in problem.actions}, environment=problem.environment
+    )
+    problem.add_quality_metric(metric)
 
 
 def _moved_fluents(problem: Problem, placements: Placements) -> dict[Any, upm.Fluent]:
