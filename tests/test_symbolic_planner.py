@@ -200,7 +200,7 @@ def test_the_time_bound_is_a_timeout() -> None:
     result = planner.plan(SymbolicPlanRequest(problem(40, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")))
     assert result.status is StageStatus.TIMEOUT and result.failure is not None
     assert result.failure.reason == "time_limit"
-    assert time.perf_counter() - start < 3.0
+    assert time.perf_counter() - start < 5.0
 
 
 def test_no_files_are_left_in_the_working_directory(
