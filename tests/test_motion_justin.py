@@ -1,11 +1,13 @@
 """The ``ompl`` motion planner with Justin: the working posture reaches the tray scenes, and
-with ``arm: auto`` the cups of the row are grasped by the left arm."""
+with ``arm: auto`` the cups of the row are grasped by the left arm, a cup nearer the right
+shoulder by the right arm where it reaches, and by the left arm where the right cannot."""
 
 from __future__ import annotations
 
 from dataclasses import asdict
 from typing import Any
 
+import numpy as np
 import pytest
 from data import motion_plans
 from tampkit_plugins.ompl import build
@@ -39,3 +41,22 @@ def test_auto_picks_the_left_arm_for_a_cup_of_the_row() -> None:
     left = _plan(scene, robot, motion_plans.pick_and_place(scene, {"cup1": Pose((-0.07, 0.07, 0.74))}))
     assert left.status is StageStatus.OK, left.failure
     assert set(_arms(left)) == {"left"}
+
+
+def test_auto_takes_the_nearer_arm_where_it_reaches_and_the_other_where_it_does_not() -> None:
+    # cup1 stands on the table's near right corner, nearer Justin's right shoulder.
+    start = (-0.25, -0.35, 0.72)
+    scene, robot = motion_plans.load(
+        "tray_a", "justin", ["scene.cups=1", f"scene.objects.cup1.pose.position=[{start[0]},{start[1]},{start[2]}]"]
+    )
+    shoulders = {
+        arm.name: arm.shoulder() for arm in build(ComponentContext(asdict(OmplParams()), scene, robot, 0)).arms
+    }
+    assert np.linalg.norm(shoulders["right"] - start) < np.linalg.norm(shoulders["left"] - start)
+    nearby = _plan(scene, robot, motion_plans.pick_and_place(scene, {"cup1": Pose((-0.15, -0.35, 0.72))}, "table"))
+    assert nearby.status is StageStatus.OK, nearby.failure
+    assert set(_arms(nearby)) == {"right"}
+    # The right arm cannot put it on the tray: the left arm grasps it instead.
+    onto_tray = _plan(scene, robot, motion_plans.pick_and_place(scene, {"cup1": Pose((-0.07, -0.07, 0.74))}))
+    assert onto_tray.status is StageStatus.OK, onto_tray.failure
+    assert set(_arms(onto_tray)) == {"left"}
