@@ -149,3 +149,22 @@ def test_figure_4_states_are_classified_as_in_table_1(model: PredicateModel) -> 
     assert Atom.parse("(touching cup tray)") in state
     assert Atom.parse("(touching cup cup2)") not in state
     assert Atom.parse("(touching cup2 cup)") not in state
+
+
+def test_the_conditional_evaluator_matches_the_full_model(model: PredicateModel) -> None:
+    """Size-matched subsets with the exact fallback give the full model's probabilities and gradients,
+    also for object sizes unlike any example's and far from every example."""
+    rng = np.random.default_rng(4)
+    for predicate in ("above", "touching"):
+        dataset = model.predicates[predicate].dataset  # type: ignore[attr-defined]
+        base = np.vstack([dataset.positives[:8], dataset.negatives[:24]])
+        base[:4, 3:6] = (0.05, 0.12, 0.04)
+        values = base[:, 6:9] + rng.normal(0.0, 0.03, (len(base), 3))
+        values[-2:] += 2.0
+        features = base.copy()
+        features[:, 6:9] = values
+        full = model.evaluate(predicate, features, gradient=True)
+        fast = model.conditional(predicate, base, slice(6, 9))(values)  # type: ignore[attr-defined]
+        assert np.allclose(np.exp(fast.log_p), np.exp(full.log_p), atol=1e-5)
+        scale = np.abs(full.grad_log_p[:, 6:9]).max(axis=1, keepdims=True) + 1.0
+        assert np.allclose(fast.grad_log_p / scale, full.grad_log_p[:, 6:9] / scale, atol=1e-4)

@@ -13,5 +13,5 @@ params:
   time_limit: 3.0
   mask_scale: 0.5
   mask_limit: 0.5
-  penetration_weight: 100000.0
+  penetration_weight: 1000000.0
   collision_margin: 0.002

@@ -3,7 +3,8 @@ and an exact FCL check of the result.
 
 Cups and cylinders are round in plan view, everything else is a box. A cup
 the state puts inside another (``above`` a cup) may sink into it down to the
-nesting height of :mod:`tampkit_plugins.kde.labelling`, no further.
+nesting height of :mod:`tampkit_plugins.kde.labelling`, no further, and must
+keep on the lower cup's axis (within :data:`NEST_SLACK`).
 """
 
 from __future__ import annotations
@@ -19,6 +20,9 @@ from tampkit.model import Pose, WorldObject
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
+
+NEST_SLACK = 0.003
+"""How far (metres) a nested cup's axis may stray from the lower cup's: identical cups fit closely."""
 
 
 @dataclass(frozen=True)
@@ -92,14 +96,16 @@ class ContactPairs:
         direction[round_h, :2] = d_round[round_h]
         direction[box_h, axis[box_h]] = d_xy[box_h, axis[box_h]]
         direction[~horizontal, 2] = d_z[~horizontal]
-        # A nested cup only has to stay above its nesting height.
+        # A nested cup has to stay above its nesting height and, inside the lower cup's walls,
+        # on its axis within NEST_SLACK (a second term, horizontal).
         nest_depth = b[:, 2] + NEST_RISE - a[:, 2]
         depth = np.where(self.nested, nest_depth, depth)
         direction[self.nested] = (0.0, 0.0, -1.0)
-        active = depth > 0
-        depth = np.where(active, depth, 0.0)
-        value = float((depth**2).sum())
+        depth = np.where(depth > 0, depth, 0.0)
+        off_axis = np.where(self.nested, np.maximum(distance - NEST_SLACK, 0.0), 0.0)
+        value = float((depth**2).sum() + (off_axis**2).sum())
         contribution = (2 * depth)[:, None] * direction
+        contribution[:, :2] += (2 * off_axis / distance)[:, None] * delta
         np.add.at(gradient, self.first, contribution)
         np.add.at(gradient, self.second, -contribution)
         return value, gradient
@@ -126,7 +132,7 @@ def collisions(
 ) -> list[tuple[str, str]]:
     """The pairs (with a movable object) that FCL finds colliding once every
     object is shrunk by ``margin``; a nested cup collides with its outer cup
-    only if it sits below the nesting height."""
+    only if it sits below the nesting height or off its axis."""
     import fcl
 
     bodies = [_fcl_object(o, p, margin) for o, p in zip(objects, poses, strict=True)]
@@ -138,7 +144,8 @@ def collisions(
                 continue
             if (i, j) in nested or (j, i) in nested:
                 inner, outer = (i, j) if (i, j) in nested else (j, i)
-                if poses[inner].position[2] < poses[outer].position[2] + NEST_RISE - margin:
+                (xi, yi, zi), (xo, yo, zo) = poses[inner].position, poses[outer].position
+                if zi < zo + NEST_RISE - margin or np.hypot(xi - xo, yi - yo) > NEST_SLACK + margin:
                     found.append((objects[inner].name, objects[outer].name))
                 continue
             if fcl.collide(bodies[i], bodies[j], fcl.CollisionRequest(), fcl.CollisionResult()) > 0:

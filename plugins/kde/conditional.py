@@ -63,8 +63,8 @@ class _Segments:
         starts = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
         segment = np.repeat(np.arange(len(parts)), lengths)
         return cls(
-            np.concatenate([c for c, _ in parts]),
-            np.concatenate([t for _, t in parts]),
+            np.concatenate([c for c, _ in parts]).astype(np.float32),
+            np.concatenate([t for _, t in parts]).astype(np.float32),
             starts,
             segment,
             segment // 2,
@@ -72,17 +72,29 @@ class _Segments:
 
     def log_sums(self, queries: FloatArray, scale: float, gradient: bool) -> tuple[FloatArray, FloatArray | None]:
         """Per segment, ``log sum_i exp(c_i - scale ||q - t_i||^2)`` and (if asked) its gradient in q."""
-        difference = queries[self.row] - self.targets
-        exponent = self.constant - np.einsum("ij,ij->i", difference, difference) * scale
+        # One contiguous 1-D pass per varying column: cheaper than (M, k) blocks.
+        # Single precision: after the shift every term lies in [0, 1], and the kept exponents are
+        # within CUTOFF of each other, so float32 loses nothing that matters and halves the traffic.
+        single = queries.astype(np.float32)
+        differences = [single[self.row, d] - self.targets[:, d] for d in range(queries.shape[1])]
+        exponent = self.constant.copy()
+        factor = np.float32(scale)
+        for difference in differences:
+            exponent -= factor * difference * difference
         shift = np.maximum.reduceat(exponent, self.starts)
-        terms = np.exp(exponent - shift[self.segment])
-        totals = np.add.reduceat(terms, self.starts)
-        logs: FloatArray = shift + np.log(totals)
+        exponent -= shift[self.segment]
+        terms = np.exp(exponent, out=exponent)
+        count = len(self.starts)
+        totals = np.bincount(self.segment, weights=terms, minlength=count)
+        logs: FloatArray = shift.astype(np.float64) + np.log(totals)
         if not gradient:
             return logs, None
         # d log K / dq = -2 scale * sum_i w_i (q - t_i) / sum_i w_i
-        weighted = np.add.reduceat(terms[:, None] * difference, self.starts, axis=0) / totals[:, None]
-        return logs, -2.0 * scale * weighted
+        weighted = np.stack(
+            [np.bincount(self.segment, weights=terms * difference, minlength=count) for difference in differences],
+            axis=1,
+        )
+        return logs, (-2.0 * scale / totals)[:, None] * weighted
 
 
 class ConditionalEvaluator:

@@ -1,0 +1,213 @@
+"""The bfgs optimiser through plan regression (tampkit.regression.regress) with the real kde model:
+closed-world literals of whole plan states, several objects placed jointly, nesting, clutter."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+from omegaconf import OmegaConf
+from tampkit_plugins.bfgs import build as build_optimiser
+from tampkit_plugins.kde import build as build_model
+from tampkit_plugins.kde.labelling import Body, above, interpenetrate, nested_in, touching
+
+from tampkit import resources
+from tampkit.components import ComponentContext, GeometryOptimiser, PredicateModel, StageStatus
+from tampkit.loading import DomainSpec, scene_from_config
+from tampkit.mapping import classify
+from tampkit.model import (
+    Atom,
+    GeometricState,
+    Primitive,
+    PrimitiveKind,
+    Scene,
+    Stage,
+    SymbolicAction,
+    SymbolicPlan,
+    SymbolicState,
+)
+from tampkit.regression import regress
+from tampkit.timing import Deadline
+
+DOMAIN = DomainSpec(
+    pddl=Path(__file__),
+    facts=SymbolicState(),
+    primitives={
+        "grasp": Primitive(PrimitiveKind.GRASP),
+        "move": Primitive(PrimitiveKind.MOVE),
+        "stack": Primitive(PrimitiveKind.MOVE),
+        "release": Primitive(PrimitiveKind.RELEASE),
+    },
+)
+
+
+def _scene(name: str, cups: int) -> Scene:
+    """A bundled scene (its ``defaults`` merged in) with its first ``cups`` cups."""
+    config = OmegaConf.load(resources.config_dir() / "scene" / f"{name}.yaml")
+    for base in config.pop("defaults", []):
+        if base != "_self_":
+            config = OmegaConf.merge(OmegaConf.load(resources.config_dir() / "scene" / f"{base}.yaml"), config)
+    node: dict[str, Any] = OmegaConf.to_container(config, resolve=True)  # type: ignore[assignment]
+    for spec in node["objects"].values():
+        spec.setdefault("shape", "box")
+        spec.setdefault("movable", False)
+        spec.setdefault("properties", [])
+        spec["pose"] = {"orientation": [1.0, 0.0, 0.0, 0.0], **spec["pose"]}
+    node["cups"] = cups
+    return scene_from_config(node)
+
+
+@pytest.fixture(scope="module")
+def model() -> PredicateModel:
+    params = OmegaConf.to_container(OmegaConf.load(resources.config_dir() / "predicates" / "kde.yaml").params)
+    return build_model(ComponentContext(params=params, scene=_scene("tray_a", 1), robot=None, seed=0))  # type: ignore[arg-type]
+
+
+def _optimiser(**overrides: object) -> GeometryOptimiser:
+    params: dict[str, Any] = OmegaConf.to_container(  # type: ignore[assignment]
+        OmegaConf.load(resources.config_dir() / "optimiser" / "bfgs.yaml").params
+    )
+    params.update(overrides)
+    return build_optimiser(ComponentContext(params=params, scene=_scene("tray_a", 1), robot=None, seed=0))
+
+
+def _plan(model: PredicateModel, scene: Scene, placements: list[tuple[str, str, str]], final: set[str]) -> SymbolicPlan:
+    """Grasp, place (``move`` or ``stack``) and release per placement; each state holds what the
+    forward mapping gives the initial state, updated by the placements so far; the last is ``final``."""
+    actions, states = [], []
+    state = {str(a) for a in classify(model, scene, scene.initial)}
+    states.append(set(state))
+    for cup, verb, target in placements:
+        state = {a for a in state if cup not in Atom.parse(a).args}
+        states.append(set(state))
+        actions.append(SymbolicAction("grasp", (cup,)))
+        state |= {f"(above {cup} {target})", f"(touching {cup} {target})"}
+        if target != "tray":
+            state |= {f"(above {cup} tray)", f"(touching {target} {cup})"}
+        for _ in range(2):
+            states.append(set(state))
+        actions += [SymbolicAction(verb, (cup, target)), SymbolicAction("release", (cup,))]
+    states[-1] = final
+    return SymbolicPlan(tuple(actions), tuple(SymbolicState(frozenset(Atom.parse(a) for a in s)) for s in states))
+
+
+def _on_tray(cups: list[str]) -> set[str]:
+    return {f"(above {c} tray)" for c in cups} | {f"(touching {c} tray)" for c in cups}
+
+
+def _body(scene: Scene, state: GeometricState, name: str) -> Body:
+    return Body.of(scene.object(name), state[name])
+
+
+def test_two_cups_placed_jointly_stand_apart_on_the_tray(model: PredicateModel) -> None:
+    scene = _scene("tray_a", 2)
+    plan = _plan(model, scene, [("cup1", "move", "tray"), ("cup2", "move", "tray")], _on_tray(["cup1", "cup2"]))
+    solved = []
+    result = regress(
+        plan,
+        scene=scene,
+        domain=DOMAIN,
+        model=model,
+        optimiser=_optimiser(),
+        avoid={},
+        seed=0,
+        deadline=Deadline.after(30),
+        on_solve=solved.append,
+    )
+    assert result.status is StageStatus.OK and result.plan is not None
+    assert len(solved) == 1  # both placements hold in the last state: one joint request
+    final = result.plan.steps[-1].state
+    tray, table = _body(scene, final, "tray"), _body(scene, final, "table")
+    cups = [_body(scene, final, c) for c in ("cup1", "cup2")]
+    for cup in cups:
+        assert above(cup, tray) and touching(cup, tray) and not touching(cup, table)
+    assert not touching(cups[0], cups[1]) and not interpenetrate(cups[0], cups[1])
+    # The forward mapping of the result is the plan's final state.
+    assert classify(model, scene, final) == plan.states[-1]
+
+
+def test_a_cup_nested_in_another_on_the_tray(model: PredicateModel) -> None:
+    scene = _scene("tray_a", 2)
+    final = _on_tray(["cup1", "cup2"]) | {"(above cup2 cup1)", "(touching cup2 cup1)", "(touching cup1 cup2)"}
+    final -= {"(touching cup2 tray)"}
+    plan = _plan(model, scene, [("cup1", "move", "tray"), ("cup2", "stack", "cup1")], final)
+    result = regress(
+        plan,
+        scene=scene,
+        domain=DOMAIN,
+        model=model,
+        optimiser=_optimiser(),
+        avoid={},
+        seed=1,
+        deadline=Deadline.after(30),
+    )
+    assert result.status is StageStatus.OK and result.plan is not None
+    state = result.plan.steps[-1].state
+    lower, upper = _body(scene, state, "cup1"), _body(scene, state, "cup2")
+    assert nested_in(upper, lower) and touching(upper, lower)
+    assert above(lower, _body(scene, state, "tray")) and not touching(upper, _body(scene, state, "tray"))
+
+
+def test_three_cups_fill_the_pockets_of_tray_d_and_a_fourth_nests(model: PredicateModel) -> None:
+    scene = _scene("tray_d", 4)
+    cups = ["cup1", "cup2", "cup3", "cup4"]
+    final = _on_tray(cups) | {"(above cup4 cup1)", "(touching cup4 cup1)", "(touching cup1 cup4)"}
+    final -= {"(touching cup4 tray)"}
+    steps = [("cup1", "move", "tray"), ("cup2", "move", "tray"), ("cup3", "move", "tray"), ("cup4", "stack", "cup1")]
+    result = regress(
+        _plan(model, scene, steps, final),
+        scene=scene,
+        domain=DOMAIN,
+        model=model,
+        optimiser=_optimiser(),
+        avoid={},
+        seed=0,
+        deadline=Deadline.after(30),
+    )
+    assert result.status is StageStatus.OK and result.plan is not None
+    state = result.plan.steps[-1].state
+    bodies = {name: _body(scene, state, name) for name in state.poses}
+    assert nested_in(bodies["cup4"], bodies["cup1"])
+    for cup in cups[:3]:
+        assert above(bodies[cup], bodies["tray"])
+        # FCL lets contact press in by the collision margin (2 mm) on each side.
+        assert not any(interpenetrate(bodies[cup], bodies[o], 0.004) for o in ("wall", "post1", "post2"))
+
+
+def test_four_cups_on_the_cluttered_tray_fail_fast_naming_the_state(model: PredicateModel) -> None:
+    scene = _scene("tray_d", 4)
+    cups = ["cup1", "cup2", "cup3", "cup4"]
+    plan = _plan(model, scene, [(c, "move", "tray") for c in cups], _on_tray(cups))
+    started = time.perf_counter()
+    result = regress(
+        plan,
+        scene=scene,
+        domain=DOMAIN,
+        model=model,
+        optimiser=_optimiser(time_limit=1.5),
+        avoid={},
+        seed=0,
+        deadline=Deadline.after(60),
+    )
+    assert time.perf_counter() - started < 4.0
+    assert result.status is StageStatus.FAILED and result.failure is not None
+    assert result.failure.stage is Stage.GEOMETRY and result.failure.reason == "no_geometry"
+    assert result.failure.details["state"] == len(plan.states) - 1
+    assert sorted(result.failure.details["objects"]) == cups
+    assert "time limit" in result.failure.message
+
+
+def test_a_rejected_solution_is_masked_in_the_next_regression(model: PredicateModel) -> None:
+    scene = _scene("tray_a", 1)
+    plan = _plan(model, scene, [("cup1", "move", "tray")], _on_tray(["cup1"]))
+    kwargs: dict[str, Any] = {"scene": scene, "domain": DOMAIN, "model": model, "optimiser": _optimiser()}
+    first = regress(plan, avoid={}, seed=0, deadline=Deadline.after(30), **kwargs)
+    assert first.status is StageStatus.OK
+    avoid = {batch: (solution,) for batch, solution in first.solutions.items()}
+    second = regress(plan, avoid=avoid, seed=0, deadline=Deadline.after(30), **kwargs)
+    assert second.status is StageStatus.OK and second.plan is not None and first.plan is not None
+    old, new = first.plan.steps[-1].state["cup1"].position, second.plan.steps[-1].state["cup1"].position
+    distance = sum((a - b) ** 2 for a, b in zip(old, new, strict=True)) ** 0.5
+    assert distance > 0.04  # at least a mask's standard deviation (half a cup) away
