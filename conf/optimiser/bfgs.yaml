@@ -7,7 +7,7 @@ name: bfgs
 params:
   restarts: 30
   target: 0.95
-  patience: 3
+  patience: 1
   max_iterations: 60
   gradient_tolerance: 1.0e-5
   time_limit: 3.0

@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import partial
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -119,6 +120,7 @@ class BfgsOptimiser:
                 jac=True,
                 method="BFGS",
                 options={"maxiter": self.params.max_iterations, "gtol": self.params.gradient_tolerance},
+                callback=partial(_stop_when_expired, (own, request.deadline)),
             )
             candidate = setup.judge(result.x)
             since_valid += best is not None
@@ -150,6 +152,12 @@ class BfgsOptimiser:
         reason = _describe(best_any)
         spent = f"{restarts} restarts" + (f" (its time limit of {self.params.time_limit:g} s)" if own.expired else "")
         return _failure(f"no geometry for {', '.join(request.place)} after {spent}: {reason}", **details)
+
+
+def _stop_when_expired(deadlines: tuple[Deadline, ...], intermediate_result: object) -> None:
+    """A BFGS callback that ends the run (scipy keeps its last point) once a deadline passes."""
+    if any(deadline.expired for deadline in deadlines):
+        raise StopIteration
 
 
 def _describe(candidate: _Candidate | None) -> str:

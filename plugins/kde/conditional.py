@@ -12,6 +12,12 @@ nearest matching ones), and evaluates every atom of a predicate in one flat,
 vectorised pass with segment reductions, with the gradient with respect to
 the varying columns.
 
+Each atom further keeps a neighbour list (as in molecular dynamics): the kept
+points within a radius of where it was last rebuilt, the radius chosen so
+that, while the query stays within a skin of one bandwidth, the points
+outside weigh provably less than ``e^-MARGIN`` of the sum; the list is rebuilt
+when the query leaves its skin.
+
 The truncation is checked at every call: an atom whose kept points weigh less
 than ``e^MARGIN`` times an upper bound of the left-out ones (their largest
 constant part, their number, and the query's distance to the bounding box of
@@ -147,7 +153,13 @@ class ConditionalEvaluator:
                     bounds.append(float(constant[~keep].max() + np.log((~keep).sum())))
                     lows.append(values[~keep].min(axis=0))
                     highs.append(values[~keep].max(axis=0))
-        self._near = _Segments.of([part for k in self._key for part in near[k]])
+        self._near_parts = [part for k in self._key for part in near[k]]
+        self._skin = bandwidth
+        segments = len(self._near_parts)
+        self._reference = np.full((segments, values.shape[1]), np.nan)
+        self._active_parts: list[_Part] = list(self._near_parts)
+        self._active_bounds = np.full(segments, -np.inf)
+        self._active = _Segments.of(self._active_parts)
         # Per segment of the near layout: the left-out points' bound and bounding box.
         self._bounds = np.array(bounds).reshape(-1, 2)[self._key].ravel()
         self._low = np.array(lows).reshape(len(keys), 2, -1)[self._key].reshape(2 * len(base), -1)
@@ -157,14 +169,47 @@ class ConditionalEvaluator:
 
     @property
     def size(self) -> int:
-        """How many kernel terms one call evaluates (when no atom needs every point)."""
-        return len(self._near.constant)
+        """How many kernel terms the last call evaluated (when no atom needed every point)."""
+        return len(self._active.constant)
+
+    def _neighbours(self, segment: int, query: FloatArray) -> None:
+        """Set a segment's active points (its neighbour list) for queries within the skin of ``query``.
+
+        With ``e`` the largest exponent at ``query`` and ``cut`` nats to spare, the points
+        farther than ``sqrt((c_max - e + cut) / s) + skin`` stay out: anywhere within the skin
+        each weighs less than ``e^(e - cut)``, which bounds their total.
+        """
+        constant, targets = self._near_parts[segment]
+        squared = ((targets - query) ** 2).sum(axis=1)
+        best = float((constant - self._scale * squared).max())
+        cut = MARGIN + 10.0 + float(np.log(len(constant)))
+        radius = np.sqrt((constant.max() - best + cut) / self._scale) + self._skin
+        active = squared <= radius**2
+        self._active_parts[segment] = (constant[active], targets[active])
+        left = int((~active).sum())
+        self._active_bounds[segment] = np.log(left) + best - cut if left else -np.inf
+        self._reference[segment] = query
+
+    def _listed_sums(
+        self, queries: FloatArray, doubled: FloatArray, stale: IntArray, gradient: bool
+    ) -> tuple[FloatArray, FloatArray | None]:
+        """The kernel sums over the neighbour lists, after rebuilding the ``stale`` segments' lists."""
+        for segment in stale:
+            self._neighbours(int(segment), doubled[segment])
+        if len(stale):
+            self._active = _Segments.of(self._active_parts)
+        return self._active.log_sums(queries, self._scale, gradient)
 
     def __call__(self, values: FloatArray, *, gradient: bool = True) -> PredicateEvaluation:
         """Evaluate the atoms with their varying columns set to ``values`` (N, k)."""
         queries = np.asarray(values, dtype=np.float64) * self._weights
-        logs, grads = self._near.log_sums(queries, self._scale, gradient)
         doubled = queries.repeat(2, axis=0)
+        moved = np.abs(doubled - self._reference).max(axis=1)
+        logs, grads = self._listed_sums(queries, doubled, np.flatnonzero(~(moved <= self._skin)), gradient)
+        # Far from its points a query's sum can fall within the skin: rebuild those lists here.
+        short = np.flatnonzero(logs < self._active_bounds + MARGIN)
+        if len(short):
+            logs, grads = self._listed_sums(queries, doubled, short, gradient)
         outside = np.maximum(self._low - doubled, 0.0) + np.maximum(doubled - self._high, 0.0)
         bounds = self._bounds - (outside**2).sum(axis=1) * self._scale
         unsure = np.flatnonzero((logs < bounds + MARGIN).reshape(-1, 2).any(axis=1))
