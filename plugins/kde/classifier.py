@@ -101,6 +101,8 @@ class KdeClassifier:
     def log_densities(self, features: FloatArray, *, gradient: bool = False) -> LogDensities:
         """``log K+`` and ``log K-`` at each row of ``features`` (N, D), see :class:`LogDensities`."""
         queries = np.asarray(features, dtype=np.float64) - self._centre
+        if gradient and len(queries) == 1:
+            return self._single(queries[0])
         augmented = np.hstack([queries, np.ones((len(queries), 1))])
         if not gradient:
             augmented32 = augmented.astype(np.float32)
@@ -126,6 +128,22 @@ class KdeClassifier:
             grad_neg[start:stop] = factor * (queries[start:stop] - weights_neg @ self._neg.points)
         # The means of Eqs. 5-6 divide by the class sizes.
         return LogDensities(log_pos, log_neg - self._log_count_ratio, grad_pos, grad_neg)
+
+    def _single(self, query: FloatArray) -> LogDensities:
+        """:meth:`log_densities` with gradient for one centred query, in as few array operations as
+        possible (the optimiser's and the latency benchmark's case, where call overhead dominates)."""
+        exponents = query @ self._matrix[:-1] + self._matrix[-1]
+        n_pos = self._pos.count
+        logs, grads = [], []
+        for part, examples in ((exponents[:n_pos], self._pos.points), (exponents[n_pos:], self._neg.points)):
+            shift = part.max()
+            weights = np.exp(part - shift)
+            total = weights.sum()
+            logs.append(shift + np.log(total))
+            grads.append((query - weights @ examples / total) * (-2.0 / self.bandwidth**2))
+        return LogDensities(
+            np.array([logs[0]]), np.array([logs[1] - self._log_count_ratio]), grads[0][None], grads[1][None]
+        )
 
     def evaluate(self, features: FloatArray, *, gradient: bool = False) -> PredicateEvaluation:
         """``log Pr(C|G)``, ``log (1 - Pr(C|G))`` and optionally their gradients, for (N, D) features."""
