@@ -63,8 +63,9 @@ def test_analytic_gradient_matches_finite_differences() -> None:
         )
 
 
-def test_far_from_every_example_the_result_is_defined() -> None:
-    evaluation = _classifier().evaluate(np.full((2, 17), 1e3), gradient=True)
+@pytest.mark.parametrize("rows", [1, 2], ids=["single query", "batch"])
+def test_far_from_every_example_the_result_is_defined(rows: int) -> None:
+    evaluation = _classifier().evaluate(np.full((rows, 17), 1e3), gradient=True)
     for values in (evaluation.log_p, evaluation.log_not_p, evaluation.grad_log_p, evaluation.grad_log_not_p):
         assert np.all(np.isfinite(values))
     assert np.allclose(np.logaddexp(evaluation.log_p, evaluation.log_not_p), 0.0)

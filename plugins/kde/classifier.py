@@ -15,6 +15,7 @@ and in the gradient; ``[X, 1] @ [2P/h^2; -|P|^2/h^2]`` gives the rest.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -91,6 +92,8 @@ class KdeClassifier:
         self._pos = _ClassExamples(positives - self._centre, self.bandwidth)
         self._neg = _ClassExamples(negatives - self._centre, self.bandwidth)
         self._matrix = np.hstack([self._pos.matrix, self._neg.matrix])
+        self._linear, self._offset = self._matrix[:-1].copy(), self._matrix[-1].copy()
+        self._points = np.vstack([self._pos.points, self._neg.points])
         self._log_count_ratio = float(np.log(self._neg.count) - np.log(self._pos.count))
 
     @property
@@ -101,8 +104,6 @@ class KdeClassifier:
     def log_densities(self, features: FloatArray, *, gradient: bool = False) -> LogDensities:
         """``log K+`` and ``log K-`` at each row of ``features`` (N, D), see :class:`LogDensities`."""
         queries = np.asarray(features, dtype=np.float64) - self._centre
-        if gradient and len(queries) == 1:
-            return self._single(queries[0])
         augmented = np.hstack([queries, np.ones((len(queries), 1))])
         if not gradient:
             augmented32 = augmented.astype(np.float32)
@@ -129,20 +130,33 @@ class KdeClassifier:
         # The means of Eqs. 5-6 divide by the class sizes.
         return LogDensities(log_pos, log_neg - self._log_count_ratio, grad_pos, grad_neg)
 
-    def _single(self, query: FloatArray) -> LogDensities:
-        """:meth:`log_densities` with gradient for one centred query, in as few array operations as
-        possible (the optimiser's and the latency benchmark's case, where call overhead dominates)."""
-        exponents = query @ self._matrix[:-1] + self._matrix[-1]
+    def _single(self, query: FloatArray) -> PredicateEvaluation:
+        """:meth:`evaluate` with gradient for one centred query in as few array operations as possible
+        (the optimiser's and the latency benchmark's case, where call overhead dominates): one
+        exponential over both classes, and one product giving ``d log K+ - d log K-`` at once."""
+        exponents = query @ self._linear + self._offset
         n_pos = self._pos.count
-        logs, grads = [], []
-        for part, examples in ((exponents[:n_pos], self._pos.points), (exponents[n_pos:], self._neg.points)):
-            shift = part.max()
-            weights = np.exp(part - shift)
-            total = weights.sum()
-            logs.append(shift + np.log(total))
-            grads.append((query - weights @ examples / total) * (-2.0 / self.bandwidth**2))
-        return LogDensities(
-            np.array([logs[0]]), np.array([logs[1] - self._log_count_ratio]), grads[0][None], grads[1][None]
+        positive, negative = exponents[:n_pos], exponents[n_pos:]
+        shift_pos, shift_neg = float(positive.max()), float(negative.max())
+        positive -= shift_pos
+        negative -= shift_neg
+        np.exp(exponents, out=exponents)
+        total_pos, total_neg = float(positive.sum()), float(negative.sum())
+        positive *= -1.0 / total_pos
+        negative *= 1.0 / total_neg
+        # with signed, normalised weights s: s @ points = E-[p] - E+[p], so the difference of the
+        # two classes' log-density gradients is factor * (E-[p] - E+[p]), the query cancelling.
+        difference = (exponents @ self._points) * (-2.0 / self.bandwidth**2)
+        log_pos = shift_pos + math.log(total_pos)
+        log_neg = shift_neg + math.log(total_neg) - self._log_count_ratio
+        top = max(log_pos, log_neg)
+        log_total = top + math.log1p(math.exp(-abs(log_pos - log_neg)))
+        log_p, log_not_p = log_pos - log_total, log_neg - log_total
+        return PredicateEvaluation(
+            np.array([log_p]),
+            np.array([log_not_p]),
+            (math.exp(log_not_p) * difference)[None],
+            (-math.exp(log_p) * difference)[None],
         )
 
     def evaluate(self, features: FloatArray, *, gradient: bool = False) -> PredicateEvaluation:
@@ -150,6 +164,8 @@ class KdeClassifier:
         features = np.atleast_2d(np.asarray(features, dtype=np.float64))
         if features.ndim != 2 or features.shape[1] != self.dimension:
             raise ValueError(f"expected {self.dimension}-D features, got shape {features.shape}")
+        if gradient and len(features) == 1:
+            return self._single(features[0] - self._centre)
         return evaluation_from_densities(self.log_densities(features, gradient=gradient))
 
 
