@@ -13,7 +13,7 @@ class OmplParams:
     free motion and ``simplify_time`` its shortcutting (seconds). Edges are
     checked every ``resolution`` radians (joint-space distance). Grasps are
     tried from above at ``top_grasp_yaws`` (degrees about the object's axis,
-    ``top_grasp_depth`` metres below its top) and, when ``side_grasps``, from
+    each of ``top_grasp_depths`` metres below its top, deepest first) and, when ``side_grasps``, from
     the side at ``side_grasp_azimuths`` (degrees from the direction of the
     robot's base to the object). The hand approaches and retreats
     ``approach_distance`` along the tool axis and lifts and lowers objects
@@ -23,6 +23,15 @@ class OmplParams:
     ``clearance`` metres from the movable objects they do not handle (the
     simulator counts a touch within a millimetre); where the start or goal is
     closer than that, the motion is planned without it.
+
+    Nesting: where a placement puts the held object into another one (their
+    solids overlap there), the gripper keeps ``nest_clearance`` metres from
+    that one; a shallower top grasp (a later entry of ``top_grasp_depths``)
+    is what keeps the fingers above the lower cup's rim. The hand lowers the
+    object onto the axis of what it goes into where the planned pose is within
+    ``nest_alignment`` metres of that axis (the geometry meets it only to
+    within a few millimetres, and a cup lowered off the axis lands on the
+    lower cup's rim and shoves it).
     """
 
     planner: str = "RRTConnect"
@@ -31,7 +40,7 @@ class OmplParams:
     resolution: float = 0.02
     planner_range: float = 0.0
     top_grasp_yaws: list[float] = field(default_factory=lambda: [0.0, 90.0, 45.0, 135.0])
-    top_grasp_depth: float = 0.03
+    top_grasp_depths: list[float] = field(default_factory=lambda: [0.03, 0.015, 0.0])
     side_grasps: bool = True
     side_grasp_azimuths: list[float] = field(default_factory=lambda: [0.0, -30.0, 30.0])
     side_grasp_height: float = 0.5
@@ -44,3 +53,5 @@ class OmplParams:
     gripper_time: float = 0.5
     fixed_joints: dict[str, float] = field(default_factory=dict)
     clearance: float = 0.01
+    nest_clearance: float = 0.005
+    nest_alignment: float = 0.01

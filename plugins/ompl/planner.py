@@ -164,13 +164,18 @@ class OmplMotionPlanner:
             # A parallel gripper turned half a turn about its approach axis holds the object the
             # same way; a wrist that cannot turn a full circle may reach only one of the two.
             yaws += [yaw + 180.0 for yaw in params.top_grasp_yaws]
-        grasps = top_grasps(obj, yaws, params.top_grasp_depth)
+        # The deepest top grasps first, then the side grasps, then the shallower top grasps
+        # (which keep the fingers above what the object is put into).
+        depths = list(params.top_grasp_depths)
+        grasps = top_grasps(obj, yaws, depths[0])
         if params.side_grasps:
             towards = pose_matrix(pose)[:3, 3] - self.robot.base.position
             local = pose_matrix(pose)[:3, :3].T @ towards
             heading = math.atan2(local[1], local[0])
             azimuths = [heading + math.radians(a) for a in params.side_grasp_azimuths]
             grasps += side_grasps(obj, azimuths, params.side_grasp_height)
+        for depth in depths[1:]:
+            grasps += top_grasps(obj, yaws, depth)
         opening = abs(arm.spec.gripper_open - arm.spec.gripper_closed)
         return [g for g in grasps if g.width < opening]
 
@@ -317,14 +322,21 @@ class OmplMotionPlanner:
 
     def _placement(self, plan: GeometricPlan, index: int, held: _Held, reference: FloatArray) -> _Placement | Failure:
         """Where the arm puts ``held`` down at step ``index``, with the lowering, and
-        checked that the gripper can open and retreat there."""
+        checked that the gripper can open and retreat there. Where the object goes into
+        another one (a nested cup), the gripper keeps ``nest_clearance`` from that one."""
         params, arm = self.params, held.arm
+        after = dict(plan.steps[index].state.poses)
         checker = self._holding_checker(plan, index, held)
-        target = pose_matrix(plan.steps[index].state[held.name]) @ np.linalg.inv(held.object_in_tool)
+        release_checker = CollisionChecker(arm.open, scene_obstacles(self.scene, after))
+        into = self._containers(held.name, after)
+        placed = pose_matrix(after[held.name])
+        if into:
+            checker, release_checker = self._grown_checker(checker, into), self._grown_checker(release_checker, into)
+            placed = self._on_axis(placed, after, into)
+        target = placed @ np.linalg.inv(held.object_in_tool)
         kinematics = held.arm.holding(held.grasp.width)
         outcome = arm.ik(kinematics, checker, target[None], reference, self._seeds(arm, reference))
         where = f"step {index}: {held.name} cannot be placed with the grasp {held.grasp.describe()}"
-        release_checker = CollisionChecker(arm.open, scene_obstacles(self.scene, dict(plan.steps[index].state.poses)))
         blocked: set[str] = {b for _a, b in outcome.collisions[0]}
         for q_place in outcome.solutions[0]:
             up = np.array([0.0, 0.0, params.lift_distance])
@@ -352,7 +364,36 @@ class OmplMotionPlanner:
             blocked_by=sorted(blocked),
         )
 
-    def _move(self, plan: GeometricPlan, index: int, held: _Held, poses: dict[str, Pose]) -> Trajectory:
+    def _containers(self, name: str, poses: dict[str, Pose]) -> list[str]:
+        """The movable objects that ``name`` is inside at ``poses`` (their solids overlap,
+        as a cup's nested in another)."""
+        solid = object_solid(self.scene.object(name), poses[name], shrink=self.params.held_margin)
+        others = [object_solid(o, poses[o.name]) for o in self.scene.movable if o.name != name]
+        return sorted(o.name for o in others if _overlaps(solid, o))
+
+    def _on_axis(self, placed: FloatArray, poses: dict[str, Pose], into: list[str]) -> FloatArray:
+        """``placed`` moved onto the axis of the innermost object it goes into, where it is
+        within ``nest_alignment`` of it: a nested object is lowered along its container's
+        axis, which the geometry meets only to within a few millimetres."""
+        inner = max(into, key=lambda name: float(pose_matrix(poses[name])[2, 3]))
+        container = pose_matrix(poses[inner])
+        axis, origin = container[:3, 2], container[:3, 3]
+        offset = placed[:3, 3] - origin
+        on_axis = origin + float(offset @ axis) * axis
+        if np.linalg.norm(placed[:3, 3] - on_axis) > self.params.nest_alignment:
+            return placed
+        aligned = placed.copy()
+        aligned[:3, 3] = on_axis
+        return aligned
+
+    def _grown_checker(self, checker: CollisionChecker, names: list[str]) -> CollisionChecker:
+        """``checker`` with the obstacles ``names`` grown by ``nest_clearance``."""
+        grow = self.params.nest_clearance
+        return checker.with_obstacles(_grown(o, grow) if o.name in names else o for o in checker.obstacles)
+
+    def _move(self, plan: GeometricPlan, index: int, held: _Held, poses: dict[str, Pose]) -> tuple[Trajectory, Pose]:
+        """The carrying trajectory and where it leaves the object in the hand (its
+        planned pose, or a little above it where the hand lets go over a nest)."""
         params, arm = self.params, held.arm
         start = self._q[arm.name]
         checker = self._holding_checker(plan, index, held)
