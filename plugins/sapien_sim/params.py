@@ -27,7 +27,10 @@ class SapienParams:
 
     Cups: an open cup is a bottom plate and ``cup_walls`` tapered wall slabs
     ``cup_wall`` thick; the taper is chosen so an identical cup nests with
-    its bottom ``nest_offset`` above the lower cup's bottom.
+    its bottom at most ``nest_offset`` above the lower cup's bottom. That is
+    a little below where the geometry nests cups (about 0.03 m), so a cup
+    lowered to its planned nest does not land on the lower cup's walls
+    while still in the hand; it drops the few millimetres when released.
 
     Checks after each step: a planned pose is missed when an object ends
     farther than ``position_tolerance`` from it; an object has tipped over
@@ -54,7 +57,7 @@ class SapienParams:
     grasp: str = "attach"
     cup_walls: int = 16
     cup_wall: float = 0.004
-    nest_offset: float = 0.03
+    nest_offset: float = 0.027
     position_tolerance: float = 0.03
     max_tilt: float = 0.35
     fall_drop: float = 0.03
