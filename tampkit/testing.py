@@ -21,9 +21,10 @@ from pathlib import Path
 
 from hydra import compose as hydra_compose
 from hydra import initialize_config_module
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from tampkit.config import register_schemas
+from tampkit.loading import DomainSpec, domain_from_config
 from tampkit.plugins import PluginHost
 from tampkit.resources import CONFIG_PACKAGE
 from tampkit.results import RunResult
@@ -40,6 +41,12 @@ def compose(overrides: Sequence[str] = ()) -> DictConfig:
     register_schemas()
     with initialize_config_module(config_module=CONFIG_PACKAGE, version_base=None):
         return hydra_compose(config_name="tampkit", overrides=list(overrides))
+
+
+def domain(name: str = "cups") -> DomainSpec:
+    """A bundled symbolic domain (``conf/domain/NAME.yaml``) as the pipeline loads it."""
+    node = compose([f"domain={name}"]).domain
+    return domain_from_config(OmegaConf.to_container(node, resolve=True))  # type: ignore[arg-type]
 
 
 def run(

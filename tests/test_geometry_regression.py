@@ -4,7 +4,6 @@ closed-world literals of whole plan states, several objects placed jointly, nest
 from __future__ import annotations
 
 import time
-from pathlib import Path
 from typing import Any
 
 import pytest
@@ -13,15 +12,13 @@ from tampkit_plugins.bfgs import build as build_optimiser
 from tampkit_plugins.kde import build as build_model
 from tampkit_plugins.kde.labelling import Body, above, interpenetrate, nested_in, touching
 
-from tampkit import resources
+from tampkit import resources, testing
 from tampkit.components import ComponentContext, GeometryOptimiser, PredicateModel, StageStatus
-from tampkit.loading import DomainSpec, scene_from_config
+from tampkit.loading import scene_from_config
 from tampkit.mapping import classify
 from tampkit.model import (
     Atom,
     GeometricState,
-    Primitive,
-    PrimitiveKind,
     Scene,
     Stage,
     SymbolicAction,
@@ -31,16 +28,7 @@ from tampkit.model import (
 from tampkit.regression import regress
 from tampkit.timing import Deadline
 
-DOMAIN = DomainSpec(
-    pddl=Path(__file__),
-    facts=SymbolicState(),
-    primitives={
-        "grasp": Primitive(PrimitiveKind.GRASP),
-        "move": Primitive(PrimitiveKind.MOVE),
-        "stack": Primitive(PrimitiveKind.MOVE),
-        "release": Primitive(PrimitiveKind.RELEASE),
-    },
-)
+DOMAIN = testing.domain()
 
 
 def _scene(name: str, cups: int) -> Scene:

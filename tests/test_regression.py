@@ -2,18 +2,15 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from fake_plugin import FakePredicates
 
+from tampkit import testing
 from tampkit.components import ComponentContext, GeometryRequest, GeometryResult, StageStatus
-from tampkit.loading import DomainSpec
 from tampkit.model import (
     Atom,
     Failure,
     GeometricState,
     Pose,
-    Primitive,
     PrimitiveKind,
     Scene,
     Stage,
@@ -44,16 +41,7 @@ SCENE = Scene(
     ),
     goal="(above cup1 cup2)",
 )
-DOMAIN = DomainSpec(
-    pddl=Path(__file__),
-    facts=SymbolicState(),
-    primitives={
-        "grasp": Primitive(PrimitiveKind.GRASP),
-        "move": Primitive(PrimitiveKind.MOVE),
-        "stack": Primitive(PrimitiveKind.MOVE),
-        "release": Primitive(PrimitiveKind.RELEASE),
-    },
-)
+DOMAIN = testing.domain()
 MODEL = FakePredicates(ComponentContext({}, SCENE, None, 0))
 
 
