@@ -16,6 +16,8 @@ and in the gradient; ``[X, 1] @ [2P/h^2; -|P|^2/h^2]`` gives the rest.
 from __future__ import annotations
 
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -109,13 +111,20 @@ class KdeClassifier:
         augmented = np.hstack([queries, np.ones((len(queries), 1))])
         if not gradient:
             augmented32 = augmented.astype(np.float32)
-            logs = []
-            for examples in (self._pos, self._neg):
-                log_sum = np.empty(len(queries))
-                for start in range(0, len(queries), CHUNK_ROWS):
+            logs = [np.empty(len(queries)), np.empty(len(queries))]
+
+            def chunk(start: int) -> None:
+                for log_sum, examples in zip(logs, (self._pos, self._neg), strict=True):
                     block = augmented32[start : start + CHUNK_ROWS] @ examples.matrix32
                     log_sum[start : start + CHUNK_ROWS] = _log_sum_exp(block, normalise=False)
-                logs.append(log_sum)
+
+            starts = range(0, len(queries), CHUNK_ROWS)
+            if len(starts) > 1:
+                # numpy releases the GIL in the product, exp and sums: big batches use every core
+                with ThreadPoolExecutor(max_workers=min(len(starts), os.cpu_count() or 1)) as pool:
+                    list(pool.map(chunk, starts))
+            else:
+                chunk(0)
             return LogDensities(logs[0], logs[1] - self._log_count_ratio)
         factor = -2.0 / self.bandwidth**2
         n_pos = self._pos.count
