@@ -97,7 +97,7 @@ class KdeClassifier:
         self._neg = _ClassExamples(negatives - self._centre, self.bandwidth)
         self._matrix = np.hstack([self._pos.matrix, self._neg.matrix])
         self._linear, self._offset = self._matrix[:-1].copy(), self._matrix[-1].copy()
-        self._points = np.vstack([self._pos.points, self._neg.points])
+        self._points_t = np.ascontiguousarray(np.vstack([self._pos.points, self._neg.points]).T)
         self._log_count_ratio = float(np.log(self._neg.count) - np.log(self._pos.count))
 
     @property
@@ -145,7 +145,8 @@ class KdeClassifier:
         """:meth:`evaluate` with gradient for one centred query in as few array operations as possible
         (the optimiser's and the latency benchmark's case, where call overhead dominates): one
         exponential over both classes, and one product giving ``d log K+ - d log K-`` at once."""
-        exponents = query @ self._linear + self._offset
+        exponents = query @ self._linear
+        exponents += self._offset
         n_pos = self._pos.count
         positive, negative = exponents[:n_pos], exponents[n_pos:]
         shift_pos, shift_neg = float(positive.max()), float(negative.max())
@@ -157,7 +158,8 @@ class KdeClassifier:
         negative *= 1.0 / total_neg
         # with signed, normalised weights s: s @ points = E-[p] - E+[p], so the difference of the
         # two classes' log-density gradients is factor * (E-[p] - E+[p]), the query cancelling.
-        difference = (exponents @ self._points) * (-2.0 / self.bandwidth**2)
+        difference = self._points_t @ exponents
+        difference *= -2.0 / self.bandwidth**2
         log_pos = shift_pos + math.log(total_pos)
         log_neg = shift_neg + math.log(total_neg) - self._log_count_ratio
         top = max(log_pos, log_neg)
