@@ -25,7 +25,7 @@ from tampkit.model import (
     SymbolicPlan,
     SymbolicState,
 )
-from tampkit.regression import regress
+from tampkit.regression import RegressionResult, regress
 from tampkit.timing import Deadline
 
 DOMAIN = testing.domain()
@@ -89,6 +89,28 @@ def _body(scene: Scene, state: GeometricState, name: str) -> Body:
     return Body.of(scene.object(name), state[name])
 
 
+def _regress(
+    model: PredicateModel,
+    scene: Scene,
+    plan: SymbolicPlan,
+    *,
+    seed: int = 0,
+    avoid: dict[Any, Any] | None = None,
+    optimiser: GeometryOptimiser | None = None,
+) -> RegressionResult:
+    """Plan regression with the real model and optimiser, as the driver runs it."""
+    return regress(
+        plan,
+        scene=scene,
+        domain=DOMAIN,
+        model=model,
+        optimiser=optimiser or _optimiser(),
+        avoid=avoid or {},
+        seed=seed,
+        deadline=Deadline.after(60),
+    )
+
+
 def test_two_cups_placed_jointly_stand_apart_on_the_tray(model: PredicateModel) -> None:
     scene = _scene("tray_a", 2)
     plan = _plan(model, scene, [("cup1", "move", "tray"), ("cup2", "move", "tray")], _on_tray(["cup1", "cup2"]))
@@ -121,16 +143,7 @@ def test_a_cup_nested_in_another_on_the_tray(model: PredicateModel) -> None:
     final = _on_tray(["cup1", "cup2"]) | {"(above cup2 cup1)", "(touching cup2 cup1)", "(touching cup1 cup2)"}
     final -= {"(touching cup2 tray)"}
     plan = _plan(model, scene, [("cup1", "move", "tray"), ("cup2", "stack", "cup1")], final)
-    result = regress(
-        plan,
-        scene=scene,
-        domain=DOMAIN,
-        model=model,
-        optimiser=_optimiser(),
-        avoid={},
-        seed=1,
-        deadline=Deadline.after(30),
-    )
+    result = _regress(model, scene, plan, seed=1)
     assert result.status is StageStatus.OK and result.plan is not None
     state = result.plan.steps[-1].state
     lower, upper = _body(scene, state, "cup1"), _body(scene, state, "cup2")
@@ -144,16 +157,7 @@ def test_three_cups_fill_the_pockets_of_tray_d_and_a_fourth_nests(model: Predica
     final = _on_tray(cups) | {"(above cup4 cup1)", "(touching cup4 cup1)", "(touching cup1 cup4)"}
     final -= {"(touching cup4 tray)"}
     steps = [("cup1", "move", "tray"), ("cup2", "move", "tray"), ("cup3", "move", "tray"), ("cup4", "stack", "cup1")]
-    result = regress(
-        _plan(model, scene, steps, final),
-        scene=scene,
-        domain=DOMAIN,
-        model=model,
-        optimiser=_optimiser(),
-        avoid={},
-        seed=0,
-        deadline=Deadline.after(30),
-    )
+    result = _regress(model, scene, _plan(model, scene, steps, final), seed=0)
     assert result.status is StageStatus.OK and result.plan is not None
     state = result.plan.steps[-1].state
     bodies = {name: _body(scene, state, name) for name in state.poses}
@@ -169,16 +173,7 @@ def test_four_cups_on_the_cluttered_tray_fail_fast_naming_the_state(model: Predi
     cups = ["cup1", "cup2", "cup3", "cup4"]
     plan = _plan(model, scene, [(c, "move", "tray") for c in cups], _on_tray(cups))
     started = time.perf_counter()
-    result = regress(
-        plan,
-        scene=scene,
-        domain=DOMAIN,
-        model=model,
-        optimiser=_optimiser(time_limit=1.5),
-        avoid={},
-        seed=0,
-        deadline=Deadline.after(60),
-    )
+    result = _regress(model, scene, plan, seed=0, optimiser=_optimiser(time_limit=1.5))
     assert time.perf_counter() - started < 4.0
     assert result.status is StageStatus.FAILED and result.failure is not None
     assert result.failure.stage is Stage.GEOMETRY and result.failure.reason == "no_geometry"
@@ -190,11 +185,10 @@ def test_four_cups_on_the_cluttered_tray_fail_fast_naming_the_state(model: Predi
 def test_a_rejected_solution_is_masked_in_the_next_regression(model: PredicateModel) -> None:
     scene = _scene("tray_a", 1)
     plan = _plan(model, scene, [("cup1", "move", "tray")], _on_tray(["cup1"]))
-    kwargs: dict[str, Any] = {"scene": scene, "domain": DOMAIN, "model": model, "optimiser": _optimiser()}
-    first = regress(plan, avoid={}, seed=0, deadline=Deadline.after(30), **kwargs)
+    first = _regress(model, scene, plan)
     assert first.status is StageStatus.OK
     avoid = {batch: (solution,) for batch, solution in first.solutions.items()}
-    second = regress(plan, avoid=avoid, seed=0, deadline=Deadline.after(30), **kwargs)
+    second = _regress(model, scene, plan, avoid=avoid)
     assert second.status is StageStatus.OK and second.plan is not None and first.plan is not None
     old, new = first.plan.steps[-1].state["cup1"].position, second.plan.steps[-1].state["cup1"].position
     distance = sum((a - b) ** 2 for a, b in zip(old, new, strict=True)) ** 0.5

@@ -12,7 +12,13 @@ from tampkit_plugins.fast_downward.params import FastDownwardParams
 from tampkit_plugins.fast_downward.planner import FastDownwardPlanner
 
 from tampkit import resources
-from tampkit.components import StageStatus, SymbolicPlanRequest, SymbolicProblem
+from tampkit.components import (
+    StageStatus,
+    SymbolicPlanner,
+    SymbolicPlanRequest,
+    SymbolicPlanResult,
+    SymbolicProblem,
+)
 from tampkit.config import SceneConfig
 from tampkit.errors import InputError
 from tampkit.loading import scene_from_config
@@ -58,6 +64,16 @@ def solve(planner: FastDownwardPlanner, prob: SymbolicProblem, *previous: Symbol
 
 def moves(plan: SymbolicPlan) -> list[str]:
     return [str(a) for a in plan.actions if a.name not in ("grasp", "release")]
+
+
+def every_plan(planner: SymbolicPlanner, prob: SymbolicProblem) -> tuple[list[SymbolicPlan], SymbolicPlanResult]:
+    """Ask ``planner`` for new plans until it has none; the plans and its last answer."""
+    plans: list[SymbolicPlan] = []
+    while True:
+        result = planner.plan(SymbolicPlanRequest(prob, tuple(plans)))
+        if result.status is not StageStatus.OK or result.plan is None:
+            return plans, result
+        plans.append(result.plan)
 
 
 def final(plan: SymbolicPlan) -> set[str]:
@@ -122,13 +138,7 @@ def test_every_cup_touching_the_tray_rules_out_nesting(planner: FastDownwardPlan
 
 def test_backtracking_gives_new_placements_until_none_is_left(planner: FastDownwardPlanner) -> None:
     prob = problem(2, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")
-    plans: list[SymbolicPlan] = []
-    while True:
-        result = planner.plan(SymbolicPlanRequest(prob, tuple(plans)))
-        if result.status is not StageStatus.OK:
-            break
-        assert result.plan is not None
-        plans.append(result.plan)
+    plans, result = every_plan(planner, prob)
     assert result.failure is not None and result.failure.reason == "exhausted"
     assert not any(m.startswith("(stack") for m in moves(plans[0]))
     assert any(m.startswith("(stack") for m in moves(plans[1]))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from tampkit_plugins.fast_downward.params import SymkParams
 from tampkit_plugins.symk.planner import SymkPlanner
+from test_symbolic_planner import every_plan
 
 from tampkit import resources
 from tampkit.components import StageStatus, SymbolicPlanRequest, SymbolicProblem
@@ -27,13 +28,7 @@ def moves(plan: SymbolicPlan) -> list[str]:
 def test_top_k_enumerates_every_placement_once_cheapest_first() -> None:
     planner = SymkPlanner(SymkParams(number_of_plans=16, max_plans=64))
     prob = problem(2)
-    plans: list[SymbolicPlan] = []
-    while True:
-        result = planner.plan(SymbolicPlanRequest(prob, tuple(plans)))
-        if result.status is not StageStatus.OK:
-            break
-        assert result.plan is not None
-        plans.append(result.plan)
+    plans, result = every_plan(planner, prob)
     assert result.failure is not None and result.failure.reason == "exhausted"
     assert moves(plans[0]) == ["(move cup1 tray)", "(move cup2 tray)"]
     assert all(any(m.startswith("(stack") for m in moves(p)) for p in plans[1:])
