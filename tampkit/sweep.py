@@ -140,13 +140,16 @@ def _tray(row: dict[str, Any]) -> tuple[str, int] | None:
     return scene.removeprefix("tray_").upper(), int(row["cups"])
 
 
+def _tray_jobs(rows: Sequence[dict[str, Any]]) -> list[tuple[dict[str, Any], tuple[str, int]]]:
+    """The jobs on tray scenes with their (tray, cups), in table order."""
+    ordered = sorted(rows, key=lambda r: (str(r["robot"]), str(r["scene"]), str(r["cups"]), str(r["seed"])))
+    return [(row, key) for row in ordered if (key := _tray(row)) is not None]
+
+
 def table3_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     """Table 3: per job on a tray scene, ours beside the paper's."""
     table = []
-    for row in sorted(rows, key=lambda r: (str(r["robot"]), str(r["scene"]), str(r["cups"]), str(r["seed"]))):
-        key = _tray(row)
-        if key is None:
-            continue
+    for row, key in _tray_jobs(rows):
         paper = PAPER_TABLE3.get(key, ())
         paper_total = min((t for _, _, t in paper), default=None)
         total = row["total_s"]
@@ -171,18 +174,11 @@ def table3_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
 def table4_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     """Table 4: seconds per stage per job on a tray scene, with the paper's where it reported them."""
     table = []
-    for row in table3_rows(rows):
-        source = next(
-            r
-            for r in rows
-            if _tray(r) == (row["tray"], row["cups"]) and r["seed"] == row["seed"] and r["robot"] == row["robot"]
-        )
-        paper = PAPER_TABLE4.get((row["tray"], row["cups"]))
-        entry = {k: row[k] for k in ("robot", "tray", "cups", "seed")}
-        entry.update({stage: source[f"{stage}_s"] for stage in STAGES})
-        entry["paper_symbolic"], entry["paper_geometry"], entry["paper_motion"], entry["paper_total"] = (
-            paper if paper else ("", "", "", "")
-        )
+    for row, key in _tray_jobs(rows):
+        entry = {"robot": row["robot"], "tray": key[0], "cups": key[1], "seed": row["seed"]}
+        entry.update({stage: row[f"{stage}_s"] for stage in STAGES})
+        paper = PAPER_TABLE4.get(key) or ("", "", "", "")
+        entry["paper_symbolic"], entry["paper_geometry"], entry["paper_motion"], entry["paper_total"] = paper
         table.append(entry)
     return table
 

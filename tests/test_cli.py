@@ -107,6 +107,8 @@ def test_multirun_summarises_every_job_even_when_some_crash(tmp_path):
     assert sorted(r["outcome"] for r in table3) == ["failed", "failed", "individual", "nested"]
     table4 = list(csv.DictReader((sweep / "table4.csv").open()))
     assert len(table4) == 4 and {"symbolic", "geometry", "motion", "simulation", "total"} <= set(table4[0])
+    # the four jobs share robot, tray, cups and seed: each keeps its own times
+    assert sorted(r["total"] for r in table4) == sorted(r["total_s"] for r in table3)
 
 
 @pytest.mark.slow
