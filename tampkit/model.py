@@ -55,10 +55,6 @@ class Pose:
     def to_dict(self) -> dict[str, list[float]]:
         return {"position": list(self.position), "orientation": list(self.orientation)}
 
-    @classmethod
-    def from_dict(cls, data: Mapping[str, Any]) -> Pose:
-        return cls(tuple(data["position"]), tuple(data.get("orientation", IDENTITY_ROTATION)))
-
 
 class Shape(StrEnum):
     """The geometric primitive an object is modelled with."""
