@@ -25,6 +25,7 @@ from tampkit.components import (
     SymbolicPlanRequest,
     SymbolicProblem,
 )
+from tampkit.errors import InputError
 from tampkit.loading import DomainSpec
 from tampkit.mapping import classify
 from tampkit.model import Atom, Failure, GeometricPlan, GeometricState, Scene, Stage, SymbolicPlan, SymbolicState
@@ -74,6 +75,22 @@ class _StageCrash(Exception):
 
 
 _Result = TypeVar("_Result")
+
+
+def _crash_failure(crash: _StageCrash) -> Failure:
+    """The failure for a component call that raised: bad input the component
+    could only find out when called (a planner that checks its domain in a
+    worker process) is a setup failure naming the culprit; anything else is a
+    crash of the stage, with its traceback."""
+    error = crash.error
+    if isinstance(error, InputError):
+        return Failure(Stage.SETUP, "bad_input", str(error), {"stage": crash.stage.value})
+    return Failure(
+        crash.stage,
+        "exception",
+        f"{type(error).__name__}: {error}",
+        {"traceback": "".join(traceback.format_exception(error))},
+    )
 
 
 def static_facts(scene: Scene, domain: DomainSpec) -> SymbolicState:
@@ -135,15 +152,7 @@ class Driver:
         try:
             status = self._solve(deadline)
         except _StageCrash as crash:
-            error = crash.error
-            self._failures.append(
-                Failure(
-                    crash.stage,
-                    "exception",
-                    f"{type(error).__name__}: {error}",
-                    {"traceback": "".join(traceback.format_exception(error))},
-                )
-            )
+            self._failures.append(_crash_failure(crash))
             status = RunStatus.ERROR
         times = StageTimes(
             classify=self._clock.seconds(Stage.CLASSIFY),

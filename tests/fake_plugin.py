@@ -30,6 +30,7 @@ from tampkit.components import (
     SymbolicPlanRequest,
     SymbolicPlanResult,
 )
+from tampkit.errors import InputError
 from tampkit.features import SIZE_A, SIZE_B, TRANSLATION
 from tampkit.model import Atom, Failure, Pose, Stage, SymbolicAction, SymbolicPlan, SymbolicState
 from tampkit.registry import ComponentRegistry
@@ -140,6 +141,8 @@ class StageParams:
     """Fail this many calls before succeeding."""
     timeout: bool = False
     crash: bool = False
+    bad_input: bool = False
+    """Raise :class:`InputError`, as a component that checks its input lazily would."""
 
 
 class FakeMotion:
@@ -152,6 +155,8 @@ class FakeMotion:
         self.calls += 1
         if self.params["crash"]:
             raise RuntimeError("scripted crash")
+        if self.params["bad_input"]:
+            raise InputError("scripted bad input")
         if self.params["timeout"]:
             return MotionResult(StageStatus.TIMEOUT, failure=Failure(Stage.MOTION, "time_limit", "scripted"))
         if self.calls <= self.params["fail_first"]:

@@ -9,8 +9,9 @@ import pytest
 from fake_plugin import CALLS, FAKE_OVERRIDES
 
 from tampkit import hookimpl, testing
+from tampkit.cli import exit_code
 from tampkit.model import Atom, Stage
-from tampkit.results import RunStatus
+from tampkit.results import ExitCode, RunStatus
 
 
 @pytest.fixture(autouse=True)
@@ -124,6 +125,15 @@ def test_a_crashing_component_gives_an_error_result_with_its_traceback(tmp_path)
     assert "scripted crash" in result.reason.message
     assert "Traceback" in result.reason.details["traceback"]
     assert json.loads((tmp_path / "result.json").read_text())["status"] == "error"
+
+
+def test_bad_input_found_by_a_component_call_is_a_setup_failure(tmp_path):
+    result = run("++motion.params.bad_input=true", tmp_path=tmp_path)
+    assert result.status is RunStatus.ERROR
+    assert (result.reason.stage, result.reason.reason) == (Stage.SETUP, "bad_input")
+    assert result.reason.message == "scripted bad input"
+    assert result.reason.details == {"stage": "motion"}
+    assert exit_code(result) is ExitCode.BAD_INPUT
 
 
 def test_disabled_motion_and_simulation_are_skipped():
