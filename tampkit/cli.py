@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import hydra
+from hydra._internal.hydra import Hydra
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig
@@ -61,11 +62,24 @@ def list_plugins() -> int:
     return ExitCode.SOLVED
 
 
+def _mode_from_overrides(self: Hydra, config_name: str | None, overrides: list[str]) -> RunMode | None:
+    """``hydra.mode`` as the command line sets it, else ``None`` (Hydra then
+    takes ``-m`` to mean MULTIRUN). Hydra's own ``get_mode`` composes the
+    whole config just to read this key, which tampkit's configs never set:
+    a second composition of every run, a quarter of a second."""
+    for override in reversed(overrides):
+        key, _, value = override.partition("=")
+        if key.lstrip("+~") == "hydra.mode" and value in RunMode.__members__:
+            return RunMode[value]
+    return None
+
+
 def main() -> None:
     """Console entry point."""
     if sys.argv[1:2] == ["--plugins"]:
         sys.exit(list_plugins())
     register_schemas()
+    Hydra.get_mode = _mode_from_overrides  # type: ignore[method-assign]
     try:
         _app()
     except SystemExit as stop:

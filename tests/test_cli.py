@@ -127,3 +127,10 @@ def test_launchers_run_jobs_in_parallel_processes(tmp_path, launcher):
     rows = list(csv.DictReader((sweep / "summary.csv").open()))
     assert sorted(r["seed"] for r in rows) == ["1", "2"]
     assert {r["status"] for r in rows} == {"solved"}
+
+
+def test_hydra_mode_on_the_command_line_starts_a_sweep_without_dash_m(tmp_path):
+    sweep = tmp_path / "sweep"
+    run = tampkit("hydra.mode=MULTIRUN", f"hydra.sweep.dir={sweep}", cwd=tmp_path, fakes=True)
+    assert run.returncode == 0, run.stderr
+    assert [r["status"] for r in csv.DictReader((sweep / "summary.csv").open())] == ["solved"]
