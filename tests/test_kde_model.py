@@ -113,6 +113,8 @@ def test_the_seed_reproduces_the_shipped_datasets() -> None:
         ("nan", "line 2, column size_a_x: 'nan' is not finite"),
         ("inf", "line 2, column size_a_x: 'inf' is not finite"),
         ("short", "line 2: expected 18 columns, found 17"),
+        ("word", "line 2, column size_a_x: 'wide' is not a number"),
+        ("label", "line 3: the label must be 0 or 1, found '2'"),
         ("negatives only", "no positive examples"),
     ],
 )
@@ -123,6 +125,8 @@ def test_bad_datasets_are_rejected_naming_file_and_line(tmp_path: Path, content:
         "nan": ["nan" + positive[positive.index(",") :], negative],
         "inf": ["inf" + positive[positive.index(",") :], negative],
         "short": [positive.rsplit(",", 1)[0], negative],
+        "word": ["wide" + positive[positive.index(",") :], negative],
+        "label": [positive, negative.rsplit(",", 1)[0] + ",2"],
         "negatives only": [negative, negative],
     }[content]
     path = tmp_path / "bad.csv"

@@ -8,6 +8,7 @@ predicate, 10 for a unary one, see :mod:`tampkit.features`) and a last
 from __future__ import annotations
 
 import csv
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -63,48 +64,75 @@ class LabelledDataset:
 
 
 def load_dataset(path: Path, dimension: int) -> LabelledDataset:
-    """Read and check a dataset file.
+    """Read and check a dataset file; the arrays are read-only, and shared by
+    every run of the process until the file changes.
 
     Raises :class:`InputError` naming the file and line for a missing file, a
     wrong header or column count, a value that is not a finite number, a label
     other than 0 or 1, or a dataset without positive or negative examples.
     """
+    try:
+        stat = path.stat()
+    except OSError as error:
+        raise InputError(f"dataset {path}: {error.strerror or error}") from error
+    return _load(path.resolve(), stat.st_mtime_ns, stat.st_size, dimension)
+
+
+@functools.lru_cache(maxsize=16)
+def _load(path: Path, mtime_ns: int, size: int, dimension: int) -> LabelledDataset:
     expected = (*feature_columns(dimension), LABEL)
     try:
         with path.open(newline="") as stream:
-            rows = list(csv.reader(stream))
+            header = next(csv.reader(stream), [])
+            try:
+                values = np.loadtxt(stream, delimiter=",", ndmin=2)
+            except ValueError:
+                values = None
     except OSError as error:
         raise InputError(f"dataset {path}: {error.strerror or error}") from error
-    if not rows or [c.strip() for c in rows[0]] != list(expected):
-        found = len(rows[0]) if rows else 0
+    if [c.strip() for c in header] != list(expected):
         raise InputError(
             f"dataset {path}: line 1: expected the header {','.join(expected)} ({len(expected)} columns), "
-            f"found {found} columns"
+            f"found {len(header)} columns"
         )
-    values = np.empty((len(rows) - 1, len(expected)))
-    for index, row in enumerate(rows[1:]):
-        line = index + 2
-        if len(row) != len(expected):
-            raise InputError(f"dataset {path}: line {line}: expected {len(expected)} columns, found {len(row)}")
-        for column, text in enumerate(row):
-            try:
-                value = float(text)
-            except ValueError:
-                raise InputError(
-                    f"dataset {path}: line {line}, column {expected[column]}: {text!r} is not a number"
-                ) from None
-            if not math.isfinite(value):
-                raise InputError(f"dataset {path}: line {line}, column {expected[column]}: {text!r} is not finite")
-            values[index, column] = value
-        if values[index, -1] not in (0.0, 1.0):
-            raise InputError(f"dataset {path}: line {line}: the label must be 0 or 1, found {row[-1]!r}")
+    if values is not None and values.size == 0:
+        values = np.empty((0, len(expected)))
+    if values is None or values.shape[1] != len(expected) or not _well_formed(values):
+        _diagnose(path, expected)
+    assert values is not None
     positive = values[:, -1] == 1.0
     if not positive.any():
         raise InputError(f"dataset {path}: no positive examples (no line with label 1)")
     if positive.all():
         raise InputError(f"dataset {path}: no negative examples (no line with label 0)")
     features = values[:, :-1]
-    return LabelledDataset(features[positive], features[~positive])
+    dataset = LabelledDataset(features[positive], features[~positive])
+    for array in (dataset.positives, dataset.negatives):
+        array.setflags(write=False)
+    return dataset
+
+
+def _well_formed(values: FloatArray) -> bool:
+    return bool(np.isfinite(values).all() and np.isin(values[:, -1], (0.0, 1.0)).all())
+
+
+def _diagnose(path: Path, expected: tuple[str, ...]) -> None:
+    """Raise :class:`InputError` for the first bad line of a dataset that numpy could not read as it should be."""
+    with path.open(newline="") as stream:
+        rows = list(csv.reader(stream))
+    for line, row in enumerate(rows[1:], start=2):
+        if len(row) != len(expected):
+            raise InputError(f"dataset {path}: line {line}: expected {len(expected)} columns, found {len(row)}")
+        for column, text in zip(expected, row, strict=True):
+            try:
+                value = float(text)
+            except ValueError:
+                raise InputError(f"dataset {path}: line {line}, column {column}: {text!r} is not a number") from None
+            if not math.isfinite(value):
+                raise InputError(f"dataset {path}: line {line}, column {column}: {text!r} is not finite")
+        if float(row[-1]) not in (0.0, 1.0):
+            raise InputError(f"dataset {path}: line {line}: the label must be 0 or 1, found {row[-1]!r}")
+    raise InputError(f"dataset {path}: not a table of {len(expected)} numeric columns")
 
 
 def save_dataset(path: Path, dataset: LabelledDataset) -> None:
