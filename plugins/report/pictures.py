@@ -7,6 +7,9 @@ from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
+from matplotlib.artist import Artist
+from matplotlib.cm import ScalarMappable
+from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon, Rectangle
 from tampkit_plugins.report.shapes import colours, footprint
@@ -19,45 +22,73 @@ Heatmap = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np
 """x values, y values, probabilities (len(y), len(x)) and what they are the probability of."""
 
 
+class Canvas:
+    """One figure with a top and a side view, drawn again for each state of a
+    plan: the axes, ticks and layout are made once, and only the objects (and
+    a heatmap) change from picture to picture. ``bounds`` are the states whose
+    objects the views must show; ``heatmaps`` adds a colour bar for them."""
+
+    def __init__(self, scene: Scene, bounds: list[GeometricState], heatmaps: bool = False) -> None:
+        self.scene = scene
+        self.figure = Figure(figsize=(11, 4.2))
+        ratios = [1.25, 1, 0.05] if heatmaps else [1.25, 1]
+        axes = self.figure.subplots(1, len(ratios), gridspec_kw={"width_ratios": ratios})
+        self.top, self.side = axes[0], axes[1]
+        self._shades = colours(scene.objects)
+        surfaces = [o for o in scene.objects if o.type != "table"] or list(scene.objects)
+        xs = [s[o.name].position[0] for s in bounds for o in surfaces]
+        ys = [s[o.name].position[1] for s in bounds for o in surfaces]
+        zs = [s[o.name].position[2] for s in bounds for o in surfaces]
+        self.top.set(xlim=(min(xs) - 0.3, max(xs) + 0.3), ylim=(min(ys) - 0.3, max(ys) + 0.3))
+        self.top.set(xlabel="x (m)", ylabel="y (m)", title="top view")
+        self.side.set(xlim=(min(xs) - 0.3, max(xs) + 0.3), ylim=(min(zs) - 0.05, max(zs) + 0.25), xlabel="x (m)")
+        self.side.set(ylabel="z (m)", title="side view (from -y)")
+        for view in (self.top, self.side):
+            view.set_aspect("equal")
+            view.grid(alpha=0.3)
+        self._colour_bar = None
+        if heatmaps:
+            mappable = ScalarMappable(Normalize(0.0, 1.0), "viridis")
+            self._colour_bar = self.figure.colorbar(mappable, cax=axes[2])
+        self.figure.subplots_adjust(left=0.06, right=0.94 if heatmaps else 0.98, bottom=0.12, top=0.86, wspace=0.25)
+
+    def draw(self, state: GeometricState, title: str, path: Path, heatmap: Heatmap | None = None) -> Path:
+        """Write the picture of ``state`` as a PNG at ``path``; with ``heatmap``,
+        the top view shows that probability map under outlines of the objects."""
+        drawn: list[Artist] = []
+        if heatmap is not None:
+            xs, ys, probabilities, label = heatmap
+            drawn.append(
+                self.top.pcolormesh(xs, ys, probabilities, shading="auto", vmin=0.0, vmax=1.0, cmap="viridis", zorder=0)
+            )
+            if self._colour_bar is not None:
+                self._colour_bar.set_label(f"Pr{label}" if label.startswith("(") else label)
+        for obj in sorted(self.scene.objects, key=lambda o: state[o.name].position[2]):
+            pose = state[obj.name]
+            shade = self._shades[obj.name]
+            outline = {"facecolor": "none", "edgecolor": "white", "lw": 0.8} if heatmap else {"facecolor": shade}
+            if not (heatmap and obj.type == "table"):
+                top = Polygon(footprint(obj, pose), closed=True, **{"edgecolor": "black", "lw": 0.6, **outline})
+                drawn.append(self.top.add_patch(top))
+            x, _, z = pose.position
+            corner = (x - obj.size[0] / 2, z)
+            side = Rectangle(corner, obj.size[0], obj.size[2], facecolor=shade, edgecolor="black", lw=0.6)
+            drawn.append(self.side.add_patch(side))
+            if obj.type == "cup":
+                label = self.top.annotate(obj.name, pose.position[:2], ha="center", va="center", fontsize=7)
+                label.set_color("white")
+                drawn.append(label)
+        self.figure.suptitle(f"{self.scene.name}: {title}")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self.figure.savefig(path, dpi=110, pil_kwargs={"compress_level": 1})
+        for artist in drawn:
+            artist.remove()
+        return path
+
+
 def draw_state(scene: Scene, state: GeometricState, title: str, path: Path, heatmap: Heatmap | None = None) -> Path:
-    """Top and side views of ``state`` as a PNG at ``path``; with ``heatmap``,
-    the top view shows that probability map under outlines of the objects."""
-    figure = Figure(figsize=(11, 4.2))
-    top, side = figure.subplots(1, 2, gridspec_kw={"width_ratios": [1.25, 1]})
-    if heatmap is not None:
-        xs, ys, probabilities, label = heatmap
-        image = top.pcolormesh(xs, ys, probabilities, shading="auto", vmin=0.0, vmax=1.0, cmap="viridis", zorder=0)
-        figure.colorbar(image, ax=top, label=f"Pr{label}" if label.startswith("(") else label, shrink=0.8)
-    shades = colours(scene.objects)
-    drawn = sorted(scene.objects, key=lambda o: state[o.name].position[2])
-    for obj in drawn:
-        pose = state[obj.name]
-        shade = shades[obj.name]
-        outline = {"facecolor": "none", "edgecolor": "white", "lw": 0.8} if heatmap else {"facecolor": shade}
-        if not (heatmap and obj.type == "table"):
-            top.add_patch(Polygon(footprint(obj, pose), closed=True, **{"edgecolor": "black", "lw": 0.6, **outline}))
-        x, _, z = pose.position
-        side.add_patch(
-            Rectangle((x - obj.size[0] / 2, z), obj.size[0], obj.size[2], facecolor=shade, edgecolor="black", lw=0.6)
-        )
-        if obj.type == "cup":
-            top.annotate(obj.name, pose.position[:2], ha="center", va="center", fontsize=7, color="white")
-    surfaces = [o for o in scene.objects if o.type != "table"] or list(scene.objects)
-    xs = [state[o.name].position[0] for o in surfaces]
-    ys = [state[o.name].position[1] for o in surfaces]
-    zs = [state[o.name].position[2] for o in surfaces]
-    top.set(xlim=(min(xs) - 0.3, max(xs) + 0.3), ylim=(min(ys) - 0.3, max(ys) + 0.3), xlabel="x (m)", ylabel="y (m)")
-    top.set_title("top view")
-    side.set(xlim=(min(xs) - 0.3, max(xs) + 0.3), ylim=(min(zs) - 0.05, max(zs) + 0.25), xlabel="x (m)")
-    side.set(ylabel="z (m)", title="side view (from -y)")
-    for axes in (top, side):
-        axes.set_aspect("equal")
-        axes.grid(alpha=0.3)
-    figure.suptitle(f"{scene.name}: {title}")
-    figure.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
-    return path
+    """Top and side views of ``state`` as a PNG at ``path`` (see :meth:`Canvas.draw`)."""
+    return Canvas(scene, [state], heatmaps=heatmap is not None).draw(state, title, path, heatmap)
 
 
 def _slug(text: str) -> str:
@@ -97,7 +128,9 @@ def draw_plan(
     scene as PNGs into ``directory``; return their paths. With ``heatmaps``
     (the predicate model and the symbolic plan), each placement's picture
     shows where its literals hold."""
-    paths = [draw_state(scene, plan.initial, "before the plan", directory / "00_initial.png")]
+    states = [plan.initial, *(step.state for step in plan.steps)]
+    canvas = Canvas(scene, states, heatmaps=heatmaps is not None)
+    paths = [canvas.draw(plan.initial, "before the plan", directory / "00_initial.png")]
     for index, step in enumerate(plan.steps, start=1):
         if step.primitive.kind is not PrimitiveKind.MOVE:
             continue
@@ -107,7 +140,7 @@ def draw_plan(
             moved = step.action.args[step.primitive.object_arg]
             heatmap = placement_heatmap(model, scene, step.state, symbolic.states[index], moved)
         path = directory / f"{index:02d}_{_slug(str(step.action))}.png"
-        paths.append(draw_state(scene, step.state, f"after step {index}, {step.action}", path, heatmap))
+        paths.append(canvas.draw(step.state, f"after step {index}, {step.action}", path, heatmap))
     final = plan.steps[-1].state if plan.steps else plan.initial
-    paths.append(draw_state(scene, final, "at the end", directory / "final.png"))
+    paths.append(canvas.draw(final, "at the end", directory / "final.png"))
     return paths
