@@ -12,6 +12,8 @@ section asks (``output.pictures``, ``output.animation``):
 
 from __future__ import annotations
 
+import importlib
+import threading
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -37,6 +39,9 @@ class Reporter:
         self._scene = run.scene
         self._options = dict(run.output)
         self._model = run.predicates
+        wanted = [module for option, module in DRAWING_MODULES if self._options.get(option, True)]
+        if run.output_dir is not None and wanted:
+            threading.Thread(target=_import, args=(wanted,), name="tampkit-report-import", daemon=True).start()
 
     @hookimpl
     def tampkit_on_run_end(self, result: RunResult, output_dir: Path | None) -> None:
@@ -52,6 +57,17 @@ class Reporter:
             from tampkit_plugins.report.animation import animate_plan
 
             animate_plan(self._scene, result.geometric_plan, output_dir / "plan.html")
+
+
+DRAWING_MODULES = (("pictures", "tampkit_plugins.report.pictures"), ("animation", "tampkit_plugins.report.animation"))
+"""The modules each output option draws with; matplotlib's and plotly's
+imports take about half a second, so they start at run start, in a thread
+that runs while the planners wait on their worker processes and native code."""
+
+
+def _import(modules: list[str]) -> None:
+    for module in modules:
+        importlib.import_module(module)
 
 
 reporter = Reporter()
