@@ -2,12 +2,21 @@
 
 from __future__ import annotations
 
+import signal
+import subprocess
+import sys
+import threading
 import time
 from pathlib import Path
 
 import pytest
 from omegaconf import OmegaConf
-from tampkit_plugins.fast_downward.compile import constrain
+from tampkit_plugins.fast_downward import PLANNER
+from tampkit_plugins.fast_downward import client as client_module
+from tampkit_plugins.fast_downward.client import PlannerClient, worker
+from tampkit_plugins.fast_downward.compile import constrained
+from tampkit_plugins.fast_downward.domain import domains
+from tampkit_plugins.fast_downward.downward import FAST_DOWNWARD, server
 from tampkit_plugins.fast_downward.params import FastDownwardParams
 from tampkit_plugins.fast_downward.planner import FastDownwardPlanner
 
@@ -261,7 +270,7 @@ def test_a_malformed_domain_is_an_input_error_with_file_and_line(planner: FastDo
 def test_the_fork_server_is_restarted_when_it_dies() -> None:
     planner = FastDownwardPlanner(FastDownwardParams())
     solve(planner, problem(1, NO_CUP_ON_TABLE))
-    process = planner.engine._server._process
+    process = server(FAST_DOWNWARD)._process
     assert process is not None
     process.kill()
     process.wait()
@@ -290,11 +299,88 @@ def test_backtracking_nests_one_cup_at_a_time(planner: FastDownwardPlanner) -> N
 
 
 def test_the_check_phase_keeps_the_action_costs(planner: FastDownwardPlanner) -> None:
-    prob = problem(2, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")
-    first = solve(planner, prob)
-    task = planner.task(SymbolicPlanRequest(prob, (first,)))
-    constrained = constrain(task.problem, task.patterns, planner.placements)
-    (metric,) = constrained.quality_metrics
-    costs = {a.name: metric.get_action_cost(a).constant_value() for a in constrained.actions}
+    domain = domains().domain(DOMAIN)
+    model = constrained(domain.with_costs({"stack": 2}), planner.placements)
+    (metric,) = model.quality_metrics
+    costs = {a.name: metric.get_action_cost(a).constant_value() for a in model.actions}
     assert costs["stack"] == 2 and costs["move"] == costs["grasp"] == 1
     assert all(cost == 0 for name, cost in costs.items() if name.startswith("tampkit_"))
+
+
+# --- through the planner worker, as a run uses the planner ---------------------------------------
+
+
+def client(params: FastDownwardParams | None = None, check: SymbolicProblem | None = None) -> PlannerClient:
+    return PlannerClient("fast_downward", PLANNER, params or FastDownwardParams(), check=check)
+
+
+def test_the_worker_gives_the_plans_the_planner_gives(planner: FastDownwardPlanner) -> None:
+    prob = problem(3, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")
+    through_worker, here = client(), FastDownwardPlanner(FastDownwardParams())
+    remote, local = [], []
+    for _ in range(3):
+        remote.append(solve(through_worker, prob, *remote))  # type: ignore[arg-type]
+        local.append(solve(here, prob, *local))
+    assert remote == local
+
+
+def test_bad_input_found_by_the_worker_is_raised_by_plan() -> None:
+    bad = problem(1, "(above cup9 tray)")
+    planner = client(check=bad)
+    for _ in range(2):
+        with pytest.raises(InputError, match="'cup9'"):
+            planner.plan(SymbolicPlanRequest(bad))
+    with pytest.raises(InputError, match="'ghost'"):
+        client().plan(SymbolicPlanRequest(problem(1, NO_CUP_ON_TABLE, atoms=("(touching cup1 ghost)",))))
+
+
+def test_a_killed_worker_is_a_typed_failure_and_the_next_call_starts_a_new_one() -> None:
+    planner = client(FastDownwardParams(time_limit=20))
+    solve(planner, problem(1, NO_CUP_ON_TABLE))  # type: ignore[arg-type]
+    process = worker().process
+    threading.Timer(0.5, process.kill).start()
+    result = planner.plan(SymbolicPlanRequest(problem(40, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")))
+    assert result.status is StageStatus.FAILED and result.failure is not None
+    assert result.failure.reason == "planner_error"
+    assert "ended (killed by SIGKILL)" in result.failure.message
+    assert moves(solve(planner, problem(1, NO_CUP_ON_TABLE))) == ["(move cup1 tray)"]  # type: ignore[arg-type]
+    assert worker().process.pid != process.pid
+
+
+def test_a_worker_that_does_not_answer_is_stopped_within_the_time_bound(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(client_module, "GRACE_SECONDS", 0.5)
+    planner = client(FastDownwardParams(time_limit=0.5))
+    solve(planner, problem(1, NO_CUP_ON_TABLE))  # type: ignore[arg-type]
+    process = worker().process
+    process.send_signal(signal.SIGSTOP)
+    start = time.perf_counter()
+    result = planner.plan(SymbolicPlanRequest(problem(1, NO_CUP_ON_TABLE)))
+    assert time.perf_counter() - start < 3.0
+    assert result.failure is not None and result.failure.reason == "planner_error"
+    assert "no answer within 1.0 s" in result.failure.message
+    assert process.poll() is not None
+
+
+def test_the_main_process_never_imports_unified_planning_and_the_worker_ends_with_it(tmp_path: Path) -> None:
+    script = f"""
+import os, sys
+from tampkit_plugins.fast_downward import PLANNER
+from tampkit_plugins.fast_downward.client import PlannerClient, worker
+from tampkit_plugins.fast_downward.params import FastDownwardParams
+from tampkit.components import SymbolicPlanRequest, SymbolicProblem
+from tampkit.model import SymbolicState
+problem = SymbolicProblem({str(DOMAIN)!r}, {{"table": "table", "tray": "tray", "cup1": "cup"}},
+                          SymbolicState.of(["(handempty)", "(touching cup1 table)"]), {NO_CUP_ON_TABLE!r})
+result = PlannerClient("fast_downward", PLANNER, FastDownwardParams()).plan(SymbolicPlanRequest(problem))
+assert result.plan is not None, result
+assert not [m for m in sys.modules if m.startswith("unified_planning")]
+pid = worker().process.pid
+print(pid, *open(f"/proc/{{pid}}/task/{{pid}}/children").read().split())
+"""
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    pids = [int(p) for p in run.stdout.split()]
+    assert len(pids) == 2  # the worker and its fork server
+    time.sleep(0.5)
+    for pid in pids:
+        assert not Path(f"/proc/{pid}").exists() or "zombie" in Path(f"/proc/{pid}/status").read_text()

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+from tampkit_plugins.fast_downward.client import PlannerClient
 from tampkit_plugins.fast_downward.params import SymkParams
+from tampkit_plugins.symk import PLANNER
 from tampkit_plugins.symk.planner import SymkPlanner
 from test_symbolic_planner import every_plan
 
@@ -60,3 +62,11 @@ def test_the_memory_bound_is_a_typed_failure() -> None:
     result = SymkPlanner(SymkParams(memory_limit_mb=45)).plan(SymbolicPlanRequest(problem(16)))
     assert result.status is StageStatus.FAILED and result.failure is not None
     assert result.failure.reason == "memory_limit"
+
+
+def test_through_the_worker_as_a_run_uses_it() -> None:
+    params = SymkParams(number_of_plans=4)
+    planner = PlannerClient("symk", PLANNER, params, check=problem(2))
+    remote, _ = every_plan(planner, problem(2))
+    local, _ = every_plan(SymkPlanner(params), problem(2))
+    assert remote == local and len(remote) == 3

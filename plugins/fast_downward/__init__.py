@@ -1,7 +1,9 @@
 """Symbolic planning with unified-planning and Fast Downward (FF heuristic).
 
-Registers the ``fast_downward`` planner. Importing this module is cheap: the
-planner libraries are imported when a run builds the planner.
+Registers the ``fast_downward`` planner. Importing this module is cheap, and
+so is building the planner: a run's planner is a client
+(:mod:`tampkit_plugins.fast_downward.client`) of a planner worker process,
+where unified-planning and Fast Downward run.
 """
 
 from __future__ import annotations
@@ -13,12 +15,15 @@ from tampkit_plugins.fast_downward.params import FastDownwardParams
 from tampkit import hookimpl
 from tampkit.components import ComponentContext, ComponentKind
 
+PLANNER = "tampkit_plugins.fast_downward.planner:FastDownwardPlanner"
+"""The planner the worker runs for ``fast_downward``."""
+
 
 def build(context: ComponentContext) -> Any:
     """The ``fast_downward`` planner for one run."""
-    from tampkit_plugins.fast_downward.planner import FastDownwardPlanner
+    from tampkit_plugins.fast_downward.client import PlannerClient
 
-    return FastDownwardPlanner.from_context(context)
+    return PlannerClient.from_context("fast_downward", PLANNER, FastDownwardParams, context)
 
 
 @hookimpl

@@ -1,28 +1,37 @@
 """Compiling "end outside these patterns" into a classical planning problem.
 
-Fast Downward has no way to forbid plans, so the problem is extended: after
-the domain's actions comes a check phase (``tampkit_finish`` starts it, and no
-domain action may follow), in which each pattern needs a witness that the
-final state is outside it, one cheap action per atom of the pattern (the atom
-is false, a negated atom is true, an object's moved status differs). The goal
-asks for every witness. Each pattern costs a handful of ground actions, where
-a negated conjunction in the goal would make the translator multiply out
-disjunctions.
+Fast Downward has no way to forbid plans, so the domain gets a check phase:
+after the domain's actions comes ``tampkit_finish`` (no domain action may
+follow it), and then each pattern needs a witness that the final state is
+outside it: one of its atoms is false, one of its negated atoms is true, or
+an object's moved status differs from the pattern's.
+
+The witness actions are lifted, one per predicate and polarity and one per
+root type of placed objects and moved status, with the pattern as a
+parameter; what each pattern lists is a static fact of the problem, such as
+``(tampkit_if_absent_above tampkit_p0 cup1 tray)``. So the domain does not
+depend on the patterns and is written once, the translator grounds only the
+witnesses those facts allow, and the goal asks for ``(tampkit_differs p)``
+for every pattern ``p``. (A negated conjunction in the goal instead would
+make the translator multiply out disjunctions.)
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import unified_planning.model as upm
+from tampkit_plugins.fast_downward.evaluate import Fact
 from tampkit_plugins.fast_downward.knowledge import Pattern, Placements
-from tampkit_plugins.fast_downward.problem import ground_atom
 from unified_planning.model import Problem
-from unified_planning.plans import ActionInstance
 
 PREFIX = "tampkit_"
-"""Names of the bookkeeping fluents and actions; not allowed in a domain."""
+"""Names of the bookkeeping types, fluents, actions and objects; not allowed in a domain."""
+PATTERN = f"{PREFIX}pattern"
+DONE = f"{PREFIX}done"
+DIFFERS = f"{PREFIX}differs"
 
 
 def _root(type_: Any) -> Any:
@@ -31,44 +40,81 @@ def _root(type_: Any) -> Any:
     return type_
 
 
-def constrain(problem: Problem, patterns: Sequence[Pattern], placements: Placements) -> Problem:
-    """A copy of ``problem`` whose plans end outside every pattern."""
-    result = problem.clone()
-    em = result.environment.expression_manager
-    costs = _action_costs(problem)
-    done = upm.Fluent(f"{PREFIX}done", environment=result.environment)
+def constrained(domain: Problem, placements: Placements) -> Problem:
+    """A copy of ``domain`` with the check phase; its actions keep their
+    costs, the bookkeeping actions cost nothing."""
+    result = domain.clone()
+    env = result.environment
+    em = env.expression_manager
+    costs = _action_costs(domain)
+    pattern = env.type_manager.UserType(PATTERN)
+    done = upm.Fluent(DONE, environment=env)
+    differs = upm.Fluent(DIFFERS, environment=env, p=pattern)
     result.add_fluent(done, default_initial_value=False)
-    moved = _moved_fluents(result, placements) if any(p.moved is not None for p in patterns) else {}
+    result.add_fluent(differs, default_initial_value=False)
+    moved = _moved_fluents(result, placements)
     for action in result.actions:
         action.add_precondition(em.Not(done()))
-        if moved and action.name in placements.object_arg:
+        if action.name in placements.object_arg:
             param = action.parameters[placements.object_arg[action.name]]
             action.add_effect(moved[_root(param.type)](param), True)
-    finish = upm.InstantaneousAction(f"{PREFIX}finish", _env=result.environment)
+    finish = upm.InstantaneousAction(f"{PREFIX}finish", _env=env)
     finish.add_precondition(em.Not(done()))
     finish.add_effect(done(), True)
     result.add_action(finish)
-    placeable = _placeable(result, placements) if moved else []
-    for index, pattern in enumerate(patterns):
-        differs = upm.Fluent(f"{PREFIX}differs_{index}", environment=result.environment)
-        result.add_fluent(differs, default_initial_value=False)
-        witnesses = [em.Not(ground_atom(result, atom, "pattern")) for atom in sorted(pattern.positive)]
-        witnesses += [ground_atom(result, atom, "pattern") for atom in sorted(pattern.negative)]
-        if pattern.moved is not None:
-            for obj in placeable:
-                flag = moved[_root(obj.type)](obj)
-                witnesses.append(em.Not(flag) if obj.name in pattern.moved else flag)
-        for number, witness in enumerate(witnesses):
-            action = upm.InstantaneousAction(f"{PREFIX}witness_{index}_{number}", _env=result.environment)
-            action.add_precondition(done())
-            action.add_precondition(witness)
-            action.add_effect(differs(), True)
-            result.add_action(action)
-        result.add_goal(differs())
-    result.add_goal(done())
+
+    def witness(name: str, types: Sequence[Any], holds: Callable[[list[upm.Parameter]], upm.FNode]) -> None:
+        """``tampkit_witness_<name> ?p ?a1..``: in the check phase, pattern ``?p``
+        is witnessed if it lists ``(tampkit_if_<name> ?p ?a1..)`` and ``holds``."""
+        signature = {"p": pattern, **{f"a{i}": t for i, t in enumerate(types, start=1)}}
+        listed = upm.Fluent(f"{PREFIX}if_{name}", environment=env, **signature)
+        result.add_fluent(listed, default_initial_value=False)
+        action = upm.InstantaneousAction(f"{PREFIX}witness_{name}", _env=env, **signature)
+        p, *args = action.parameters
+        action.add_precondition(done())
+        action.add_precondition(listed(p, *args))
+        action.add_precondition(holds(args))
+        action.add_effect(differs(p), True)
+        result.add_action(action)
+
+    for fluent in domain.fluents:
+        types = [p.type for p in fluent.signature]
+        witness(f"absent_{fluent.name}", types, lambda args, f=fluent: em.Not(f(*args)))
+        witness(f"present_{fluent.name}", types, lambda args, f=fluent: f(*args))
+    for root, flag in moved.items():
+        witness(f"unmoved_{root.name}", [root], lambda args, f=flag: em.Not(f(*args)))
+        witness(f"moved_{root.name}", [root], lambda args, f=flag: f(*args))
     if costs is not None:
         _set_action_costs(result, costs)
     return result
+
+
+@dataclass(frozen=True)
+class CheckPhase:
+    """What a problem adds for its patterns: an object per pattern, the facts
+    that list what each pattern holds, and the goal atoms."""
+
+    objects: Mapping[str, str]
+    facts: tuple[Fact, ...]
+    goal: tuple[Fact, ...]
+
+
+def check_phase(patterns: Sequence[Pattern], placeable: Mapping[str, str]) -> CheckPhase:
+    """The check phase for ``patterns``; ``placeable`` maps each object a
+    placing action can move to its root type."""
+    objects: dict[str, str] = {}
+    facts: list[Fact] = []
+    for index, pattern in enumerate(patterns):
+        name = f"{PREFIX}p{index}"
+        objects[name] = PATTERN
+        facts += [(f"{PREFIX}if_absent_{a.predicate}", name, *a.args) for a in sorted(pattern.positive)]
+        facts += [(f"{PREFIX}if_present_{a.predicate}", name, *a.args) for a in sorted(pattern.negative)]
+        if pattern.moved is not None:
+            for obj, root in sorted(placeable.items()):
+                status = "unmoved" if obj in pattern.moved else "moved"
+                facts.append((f"{PREFIX}if_{status}_{root}", name, obj))
+    goal = ((DONE,), *((DIFFERS, name) for name in objects))
+    return CheckPhase(objects, tuple(facts), goal)
 
 
 def _action_costs(problem: Problem) -> dict[str, Any] | None:
@@ -103,25 +149,3 @@ def _moved_fluents(problem: Problem, placements: Placements) -> dict[Any, upm.Fl
             problem.add_fluent(fluent, default_initial_value=False)
             fluents[root] = fluent
     return fluents
-
-
-def _placeable(problem: Problem, placements: Placements) -> list[upm.Object]:
-    """The objects some placing action can move."""
-    types = [
-        problem.action(name).parameters[index].type
-        for name, index in placements.object_arg.items()
-        if problem.has_action(name)
-    ]
-    return [o for o in problem.all_objects if any(o.type.is_subtype(t) for t in types)]  # type: ignore[attr-defined]
-
-
-def domain_actions(problem: Problem, plan_actions: Sequence[ActionInstance]) -> list[ActionInstance]:
-    """The plan's domain actions as actions of ``problem`` (the unconstrained
-    problem), without the check phase."""
-    return [
-        ActionInstance(
-            problem.action(a.action.name), tuple(problem.object(p.object().name) for p in a.actual_parameters)
-        )
-        for a in plan_actions
-        if not a.action.name.startswith(PREFIX)
-    ]

@@ -1,12 +1,18 @@
-"""Fast Downward without its driver: unified-planning writes the PDDL, a fork
-server (:mod:`tampkit_plugins.fast_downward.forkserver`) translates it in a
-child that already has the translator imported, and the same child becomes
-the ``downward`` search binary, both under a memory and a time bound.
+"""Fast Downward and SymK without their driver, through fork servers.
 
-This saves the two Python interpreters that unified-planning's engine starts
-per call (its ``fast-downward.py`` driver, and the translator the driver
-runs), about 0.2 s a call. The translator and the search binary are the ones
-the driver runs, with the same options, so the plans are the same.
+A fork server (:mod:`tampkit_plugins.fast_downward.forkserver`) is a small
+process with a toolchain's translator already imported. For each call it
+forks a child that translates the PDDL and becomes the toolchain's search
+binary, both under a memory and a time bound. This saves the two Python
+interpreters that unified-planning's engines start per call (the driver, and
+the translator the driver runs), about 0.2 s a call; the translator and the
+search binary are the ones the driver runs, with the same options, so the
+plans are the same.
+
+A process has one fork server per toolchain, started when it is first
+needed, restarted if it dies, and ended when the process exits; all calls
+write their files into one working directory of the process (the domain
+once per text, the problem per call), removed at exit.
 """
 
 from __future__ import annotations
@@ -15,56 +21,93 @@ import importlib.util
 import json
 import os
 import select
+import shutil
 import signal
 import subprocess
 import sys
 import tempfile
 import time
 import weakref
+from collections.abc import Sequence
+from dataclasses import dataclass
+from enum import StrEnum
+from functools import cache
 from pathlib import Path
 from typing import IO, Any
 
-from unified_planning.engines import LogLevel, LogMessage, PlanGenerationResult
-from unified_planning.engines import PlanGenerationResultStatus as Status
-from unified_planning.io import PDDLReader, PDDLWriter
-from unified_planning.model import Problem
+from tampkit_plugins.fast_downward.domain import DomainText
+from tampkit_plugins.fast_downward.evaluate import Step
+from tampkit_plugins.fast_downward.pddl import read_plan
 
-ENGINE_NAME = "Fast Downward (tampkit fork server)"
 STARTUP_SECONDS = 30.0
-"""How long the fork server may take to import the translator (it needs about 0.1 s)."""
+"""How long a fork server may take to import its translator (it needs about 0.1 s)."""
 REPLY_GRACE_SECONDS = 5.0
 """How long past a request's time bound the server may take to answer."""
 LOG_CHARACTERS = 4000
 
 
-def bin_dir() -> Path:
-    """up-fast-downward's build directory: the ``downward`` binary and the
-    ``fast_downward.translate`` package its driver runs (found without
-    importing up-fast-downward, which would import unified-planning's engines)."""
-    spec = importlib.util.find_spec("up_fast_downward")
-    if spec is None or not spec.submodule_search_locations:
-        raise RuntimeError("up-fast-downward is not installed")
-    return Path(next(iter(spec.submodule_search_locations))) / "downward" / "builds" / "release" / "bin"
+class Outcome(StrEnum):
+    """How a translate-and-search call ended."""
+
+    SOLVED = "solved"
+    UNSOLVABLE = "unsolvable"
+    TIMEOUT = "timeout"
+    MEMOUT = "memout"
+    UNSUPPORTED = "unsupported"
+    ERROR = "error"
 
 
-def _status(code: int, killed_for_time: bool, cpu_seconds: float, cpu_limit: float, solved: bool) -> Status:
-    """unified-planning's status for how the translate-and-search child ended
-    (Fast Downward's exit codes, https://www.fast-downward.org/ExitCodes)."""
+@dataclass(frozen=True)
+class SearchResult:
+    """The plans a call found (SymK may find some before it runs out of
+    time), how it ended, and the end of its log."""
+
+    outcome: Outcome
+    plans: tuple[tuple[Step, ...], ...] = ()
+    log: str = ""
+
+
+@dataclass(frozen=True)
+class Toolchain:
+    """A Fast Downward build shipped in a Python distribution: ``bin`` (below
+    the package ``module``) holds the ``downward`` search binary and the
+    ``translator`` package."""
+
+    name: str
+    module: str
+    bin: tuple[str, ...]
+    translator: str
+
+    def bin_dir(self) -> Path:
+        """Where the build is (found without importing ``module``, which
+        would import unified-planning's engines)."""
+        spec = importlib.util.find_spec(self.module)
+        if spec is None or not spec.submodule_search_locations:
+            raise RuntimeError(f"{self.module} ({self.name}) is not installed")
+        return Path(next(iter(spec.submodule_search_locations)), *self.bin)
+
+
+FAST_DOWNWARD = Toolchain(
+    "Fast Downward", "up_fast_downward", ("downward", "builds", "release", "bin"), "fast_downward.translate"
+)
+
+
+def _outcome(code: int, killed_for_time: bool, cpu_seconds: float, cpu_limit: float, solved: bool) -> Outcome:
+    """How the translate-and-search child ended (Fast Downward's exit codes,
+    https://www.fast-downward.org/ExitCodes)."""
     if killed_for_time or code in (21, 23) or code == -signal.SIGXCPU:
-        return Status.TIMEOUT
+        return Outcome.TIMEOUT
     if code == -signal.SIGKILL and cpu_seconds >= cpu_limit:
-        return Status.TIMEOUT
+        return Outcome.TIMEOUT
     if code in (20, 22, 24):
-        return Status.MEMOUT
+        return Outcome.MEMOUT
     if code in (0, 1, 2, 3):
-        return Status.SOLVED_SATISFICING if solved else Status.UNSOLVABLE_INCOMPLETELY
-    if code in (10, 11):
-        return Status.UNSOLVABLE_PROVEN
-    if code == 12:
-        return Status.UNSOLVABLE_INCOMPLETELY
+        return Outcome.SOLVED if solved else Outcome.UNSOLVABLE
+    if code in (10, 11, 12):
+        return Outcome.UNSOLVABLE
     if code == 34:
-        return Status.UNSUPPORTED_PROBLEM
-    return Status.INTERNAL_ERROR
+        return Outcome.UNSUPPORTED
+    return Outcome.ERROR
 
 
 class ServerLost(Exception):
@@ -76,19 +119,22 @@ class ServerLost(Exception):
 
 
 class ForkServer:
-    """The fork server process: started when this is made, so that its start
-    overlaps with whatever the caller does before the first request; restarted
-    if it dies; ended when this object is collected or the interpreter exits."""
+    """The fork server process of a toolchain: started when this is made, so
+    that its start overlaps with whatever the caller does before the first
+    request; restarted if it dies; ended when this object is collected or
+    the interpreter exits."""
 
-    def __init__(self) -> None:
+    def __init__(self, toolchain: Toolchain) -> None:
+        self.toolchain = toolchain
         self._process: subprocess.Popen[bytes] | None = None
         self._buffer = b""
         self._start()
 
     def _start(self) -> None:
         script = Path(__file__).with_name("forkserver.py")
+        bin_dir = self.toolchain.bin_dir()
         self._process = subprocess.Popen(
-            [sys.executable, "-I", "-S", str(script), str(bin_dir())],
+            [sys.executable, "-I", "-S", str(script), str(bin_dir), self.toolchain.translator],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             stderr=subprocess.DEVNULL,
@@ -156,75 +202,85 @@ def _stop(process: subprocess.Popen[bytes]) -> None:
         process.stdout.close()
 
 
-class DirectFastDownward:
-    """Fast Downward on unified-planning problems through a fork server.
+@cache
+def server(toolchain: Toolchain) -> ForkServer:
+    """This process's fork server for ``toolchain``."""
+    return ForkServer(toolchain)
 
-    ``search`` is a search configuration (``eager(tiebreaking([ff(),g()]))``),
-    ``translate_options`` the translator's options; each call is bounded by
-    ``memory_limit_mb`` (the address space of the translator and, separately,
-    of the search) and by its ``seconds`` (CPU time of both together, and wall
-    time). Its files live in a temporary directory that is removed after the call.
-    """
 
-    def __init__(self, *, translate_options: list[str], memory_limit_mb: int) -> None:
-        self.translate_options = list(translate_options)
-        self.memory_limit_mb = memory_limit_mb
-        self._server = ForkServer()
-        self._reader: tuple[Any, PDDLReader] | None = None
+class Workspace:
+    """The directory where this process's calls write their files; removed
+    when this is collected or the interpreter exits."""
 
-    def _plan_reader(self, problem: Problem) -> PDDLReader:
-        """A plan reader for ``problem``'s environment, kept (building its grammar takes milliseconds)."""
-        if self._reader is None or self._reader[0] is not problem.environment:
-            self._reader = (problem.environment, PDDLReader(problem.environment))
-        return self._reader[1]
+    def __init__(self) -> None:
+        self.path = Path(tempfile.mkdtemp(prefix="tampkit-fd-"))
+        self._domains: dict[str, str] = {}
+        weakref.finalize(self, shutil.rmtree, self.path, ignore_errors=True)
 
-    def solve(self, problem: Problem, search: str, seconds: float) -> PlanGenerationResult:
-        """A plan for ``problem`` with search configuration ``search``, or why there is none."""
-        writer = PDDLWriter(problem, needs_requirements=True, rewrite_bool_assignments=False)
-        with tempfile.TemporaryDirectory(prefix="tampkit-fd-") as directory:
-            folder = Path(directory)
-            writer.write_domain(str(folder / "domain.pddl"))
-            writer.write_problem(str(folder / "problem.pddl"))
-            request = {
-                "dir": directory,
-                "translate": self.translate_options,
-                "search": ["--search", "".join(search.split())],
-                "memory_mb": self.memory_limit_mb,
-                "time_s": seconds,
-            }
-            status, note = self._run(request, folder / "sas_plan")
-            plan = None
-            if status is Status.SOLVED_SATISFICING:
-                text = (folder / "sas_plan").read_text()
-                plan = self._plan_reader(problem).parse_plan_string(problem, text, writer.get_item_named)
-            log = note + _tail(folder / "log.txt")
-        return PlanGenerationResult(status, plan, ENGINE_NAME, log_messages=[_message(log)])
+    def prepare(self, domain: str, problem: str) -> tuple[str, str]:
+        """Write ``problem`` (and ``domain``, unless it is already there) and
+        clear the last call's plans; the two file names."""
+        self.path.mkdir(exist_ok=True)
+        name = self._domains.get(domain)
+        if name is None or not (self.path / name).is_file():
+            name = f"domain{len(self._domains)}.pddl"
+            (self.path / name).write_text(domain)
+            self._domains[domain] = name
+        for stale in self.path.glob("sas_plan*"):
+            stale.unlink()
+        (self.path / "problem.pddl").write_text(problem)
+        return name, "problem.pddl"
 
-    def _run(self, request: dict[str, Any], plan_file: Path) -> tuple[Status, str]:
-        """How the fork server's child for ``request`` ended, and a note for the log."""
+    def plans(self) -> list[Path]:
+        """The plan files of the last call in the order they were found:
+        ``sas_plan`` (Fast Downward), ``sas_plan.1``, ``sas_plan.2``, ... (SymK)."""
+        files = list(self.path.glob("sas_plan*"))
+        return sorted(files, key=lambda p: int(p.suffix[1:]) if p.suffix[1:].isdigit() else 0)
+
+    def log(self) -> str:
+        """The end of the last call's log."""
         try:
-            reply = self._server.run(request)
-        except ServerLost as error:
-            return (Status.TIMEOUT if error.timed_out else Status.INTERNAL_ERROR), f"{error}\n"
-        status = _status(
-            int(reply["code"]),
-            bool(reply["killed_for_time"]),
-            float(reply["cpu_s"]),
-            float(request["time_s"]),
-            plan_file.is_file(),
-        )
-        return status, ""
+            text = (self.path / "log.txt").read_text(errors="replace")
+        except OSError:
+            return ""
+        return text[-LOG_CHARACTERS:]
 
 
-def _tail(path: Path) -> str:
-    """The end of the file at ``path``, if there is one."""
+@cache
+def workspace() -> Workspace:
+    """This process's working directory for planner calls."""
+    return Workspace()
+
+
+def solve(
+    toolchain: Toolchain,
+    domain: DomainText,
+    problem: str,
+    *,
+    search: str,
+    translate_options: Sequence[str],
+    memory_limit_mb: int,
+    seconds: float,
+) -> SearchResult:
+    """Translate and search ``problem`` of ``domain`` with search configuration
+    ``search`` (``eager(tiebreaking([ff(),g()]))``), bounded by
+    ``memory_limit_mb`` (the address space of the translator and, separately,
+    of the search) and by ``seconds`` (CPU time of both together, and wall time)."""
+    files = workspace()
+    domain_file, problem_file = files.prepare(domain.text, problem)
+    request = {
+        "dir": str(files.path),
+        "domain": domain_file,
+        "problem": problem_file,
+        "translate": list(translate_options),
+        "search": ["--search", "".join(search.split())],
+        "memory_mb": memory_limit_mb,
+        "time_s": seconds,
+    }
     try:
-        text = path.read_text(errors="replace")
-    except OSError:
-        return ""
-    return text[-LOG_CHARACTERS:]
-
-
-def _message(text: str) -> LogMessage:
-    """``text`` as a unified-planning log message."""
-    return LogMessage(LogLevel.INFO, text)
+        reply = server(toolchain).run(request)
+    except ServerLost as error:
+        return SearchResult(Outcome.TIMEOUT if error.timed_out else Outcome.ERROR, log=f"{toolchain.name}: {error}")
+    plans = tuple(read_plan(domain, path.read_text()) for path in files.plans())
+    outcome = _outcome(int(reply["code"]), bool(reply["killed_for_time"]), float(reply["cpu_s"]), seconds, bool(plans))
+    return SearchResult(outcome, plans, files.log())

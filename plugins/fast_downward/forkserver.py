@@ -1,13 +1,15 @@
 """A fork server for Fast Downward: a small process with the translator imported.
 
-Run as ``python -I -S forkserver.py BIN_DIR``, where ``BIN_DIR`` holds the
-``downward`` search binary and the ``fast_downward.translate`` package (both
-shipped with up-fast-downward). It reads one JSON request per line on stdin
-and answers one JSON line on stdout. For each request it forks a child that,
-in the request's directory, sets the memory bound (address space) and the time
-bound (CPU seconds), translates ``domain.pddl`` and ``problem.pddl`` to
+Run as ``python -I -S forkserver.py BIN_DIR TRANSLATOR``, where ``BIN_DIR``
+holds the ``downward`` search binary and the translator package
+``TRANSLATOR`` (``fast_downward.translate`` in up-fast-downward, ``translate``
+in up-symk). It reads one JSON request per line on stdin and answers one JSON
+line on stdout. For each request it forks a child that, in the request's
+directory, sets the memory bound (address space) and the time bound (CPU
+seconds), translates the request's domain and problem files to
 ``output.sas`` in-process, and replaces itself with the search binary, which
-writes ``sas_plan``; the output of both goes to ``log.txt``. The server waits
+writes ``sas_plan`` (SymK: ``sas_plan.1``, ``sas_plan.2``, ...); the output of
+both goes to ``log.txt``. The server waits
 for the child at most the wall-clock time bound (then kills it) and answers
 with the child's exit code, the signal that ended it, and whether it was killed
 for time. The exit codes are Fast Downward's (20/22 out of memory, 21/23 out of
@@ -21,6 +23,7 @@ translator keeps global options). It ends when stdin closes.
 from __future__ import annotations
 
 import errno
+import importlib
 import json
 import math
 import os
@@ -45,7 +48,7 @@ def _out_of_time(signum: int, frame: Any) -> None:
     os._exit(TRANSLATE_OUT_OF_TIME)
 
 
-def _child(request: dict[str, Any], downward: str) -> None:
+def _child(request: dict[str, Any], downward: str, translator: str) -> None:
     """Translate and search for ``request``; never returns."""
     code = TRANSLATE_CRITICAL_ERROR
     try:
@@ -58,7 +61,7 @@ def _child(request: dict[str, Any], downward: str) -> None:
         seconds = max(1, math.ceil(float(request["time_s"])))
         resource.setrlimit(resource.RLIMIT_CPU, (seconds, seconds + 1))
         signal.signal(signal.SIGXCPU, _out_of_time)
-        code = _translate(request["translate"])
+        code = _translate(translator, [request["domain"], request["problem"], *request["translate"]])
         if code == 0:
             sys.stdout.flush()
             sas = os.open("output.sas", os.O_RDONLY)
@@ -83,13 +86,12 @@ def _search(downward: str, options: list[str]) -> int:
         return SEARCH_OUT_OF_MEMORY if error.errno == errno.ENOMEM else SEARCH_CRITICAL_ERROR
 
 
-def _translate(options: list[str]) -> int:
-    """Fast Downward's translator on the files of the working directory; its exit code."""
-    from fast_downward.translate import options as translate_options
-    from fast_downward.translate import pddl_parser
-    from fast_downward.translate.main import main
-
-    translate_options.set_options(["domain.pddl", "problem.pddl", "--sas-file", "output.sas", *options])
+def _translate(translator: str, arguments: list[str]) -> int:
+    """The translator on files of the working directory (``arguments``: the
+    domain, the problem and options); its exit code."""
+    main = importlib.import_module(f"{translator}.main").main
+    pddl_parser = importlib.import_module(f"{translator}.pddl_parser")
+    importlib.import_module(f"{translator}.options").set_options([*arguments, "--sas-file", "output.sas"])
     emergency_memory = b"x" * 10**6
     try:
         main()
@@ -124,10 +126,10 @@ def _wait(pid: int, seconds: float) -> dict[str, Any]:
     }
 
 
-def serve(bin_dir: str) -> None:
+def serve(bin_dir: str, translator: str) -> None:
     """Answer requests from stdin until it closes."""
     sys.path.insert(0, bin_dir)
-    import fast_downward.translate.main  # noqa: F401  (imported once, before forking)
+    importlib.import_module(f"{translator}.main")  # imported once, before forking
 
     downward = os.path.join(bin_dir, "downward")
     replies = os.fdopen(os.dup(1), "w")
@@ -139,11 +141,11 @@ def serve(bin_dir: str) -> None:
         request = json.loads(line)
         pid = os.fork()
         if pid == 0:
-            _child(request, downward)
+            _child(request, downward, translator)
         reply = _wait(pid, float(request["time_s"]) + GRACE_SECONDS)
         replies.write(json.dumps(reply) + "\n")
         replies.flush()
 
 
 if __name__ == "__main__":
-    serve(sys.argv[1])
+    serve(sys.argv[1], sys.argv[2])

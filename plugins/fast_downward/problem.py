@@ -1,124 +1,133 @@
-"""From a :class:`tampkit.components.SymbolicProblem` to a unified-planning problem.
+"""From a :class:`tampkit.components.SymbolicProblem` to what the planners need.
 
-The domain file is parsed once per file version; each request clones it and
-adds the objects, the initial atoms and the goal. Every name is checked, and a
-bad one raises :class:`tampkit.errors.InputError` naming it.
+A :class:`Frame` is a problem's objects and goal checked against the domain,
+with the goal as a unified-planning expression (it is translated there), as
+a function of the state and in PDDL. A run asks for many plans with the same
+objects and goal, so frames are kept. Every name is checked, and a bad one
+raises :class:`tampkit.errors.InputError` naming it.
 """
 
 from __future__ import annotations
 
 import re
 import warnings
-from collections.abc import Mapping
-from functools import cache
-from pathlib import Path
+from collections.abc import Iterable, Mapping
+from functools import lru_cache
 
 import unified_planning.model as upm
-from pyparsing.exceptions import ParseBaseException
+from tampkit_plugins.fast_downward.compile import PREFIX
+from tampkit_plugins.fast_downward.domain import Domain, DomainText
+from tampkit_plugins.fast_downward.evaluate import Condition, Fact, World, condition
 from tampkit_plugins.fast_downward.goal import GoalTranslator
-from unified_planning.environment import Environment, get_environment
-from unified_planning.exceptions import UPException
-from unified_planning.io import PDDLReader
-from unified_planning.model import MinimizeActionCosts, Problem
+from unified_planning.environment import Environment
+from unified_planning.io.pddl_writer import ConverterToPDDLString
 
-from tampkit.components import SymbolicProblem
 from tampkit.errors import InputError
 from tampkit.model import Atom
 
-_LINE = re.compile(r"line:? (\d+)")
+_NAME = re.compile(r"[a-z][a-z0-9_-]*")
+FRAMES_KEPT = 32
 
 
-@cache
-def environment() -> Environment:
-    """unified-planning's global environment (its PDDL reader creates some
-    variables there whatever environment it is given), set up for tampkit: no
-    credits banner, and object names may repeat type names (a scene's ``tray``
-    object is of type ``tray``)."""
-    env = get_environment()
-    env.credits_stream = None
-    env.error_used_name = False
-    return env
+class Frame:
+    """A problem's objects and goal in the terms of ``domain``."""
 
-
-class DomainCache:
-    """Parsed PDDL domains by file, re-read when the file changes."""
-
-    def __init__(self) -> None:
-        self._domains: dict[Path, tuple[float, Problem]] = {}
-
-    def domain(self, path: Path) -> Problem:
-        """The domain of ``path`` as a problem without objects; :class:`InputError`
-        with the file and line when it cannot be read or parsed."""
-        try:
-            stamp = path.stat().st_mtime
-        except OSError as error:
-            raise InputError(f"domain file {path}: {error.strerror}") from None
-        cached = self._domains.get(path)
-        if cached is None or cached[0] != stamp:
-            cached = (stamp, _parse_domain(path))
-            self._domains[path] = cached
-        return cached[1]
-
-
-def _parse_domain(path: Path) -> Problem:
-    try:
+    def __init__(self, domain: Domain, objects: Mapping[str, str], goal: str) -> None:
+        self.domain = domain
+        self.objects = _checked_objects(domain, objects)
+        self.world = World({**domain.constants, **self.objects}, domain.ancestors)
+        model = domain.model.clone()
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore", DeprecationWarning)
-            return PDDLReader(environment()).parse_problem(str(path))
-    except ParseBaseException as error:
-        raise InputError(f"{path}:{error.lineno}: malformed PDDL domain: {error.msg} (column {error.col})") from None
-    except (SyntaxError, UPException, KeyError, ValueError) as error:
-        message = str(error) or type(error).__name__
-        line = _LINE.search(message)
-        where = f"{path}:{line.group(1)}" if line else str(path)
-        raise InputError(f"{where}: PDDL domain not usable: {message}") from None
+            warnings.simplefilter("ignore", UserWarning)
+            for name, type_name in self.objects.items():
+                model.add_object(upm.Object(name, domain.types[type_name], model.environment))
+        expression = GoalTranslator(model, "goal").translate(goal)
+        self.goal = model.environment.simplifier.simplify(expression)
+        self.reaches_goal: Condition = condition(self.goal)
+        self._goal_texts: dict[int, str] = {}
+
+    @property
+    def contradictory(self) -> bool:
+        """Whether the goal simplifies to false, such as ``(and (p) (not (p)))``."""
+        return bool(self.goal.is_false())
+
+    def fact(self, atom: Atom, where: str) -> Fact:
+        """``atom`` as a fact; :class:`InputError` naming a wrong predicate, object or type."""
+        signature = self.domain.fluents.get(atom.predicate)
+        if signature is None:
+            known = ", ".join(sorted(self.domain.fluents))
+            raise InputError(
+                f"{where} atom {atom}: predicate {atom.predicate!r} is not in the domain (it has: {known})"
+            )
+        if len(signature) != len(atom.args):
+            raise InputError(f"{where} atom {atom}: {atom.predicate!r} takes {len(signature)} argument(s)")
+        for name, type_name in zip(atom.args, signature, strict=True):
+            own = self.world.objects.get(name)
+            if own is None:
+                raise InputError(f"{where} atom {atom}: unknown object {name!r}")
+            if not self.world.is_a(name, type_name):
+                raise InputError(f"{where} atom {atom}: {name!r} is a {own}, not a {type_name}")
+        return (atom.predicate, *atom.args)
+
+    def admits(self, atom: Atom) -> bool:
+        """Whether the domain has ``atom`` (its predicate, with arguments of fitting types)."""
+        try:
+            self.fact(atom, "knowledge")
+        except InputError:
+            return False
+        return True
+
+    def facts(self, atoms: Iterable[Atom], where: str) -> frozenset[Fact]:
+        """``atoms`` as facts, each checked."""
+        return frozenset(self.fact(a, where) for a in atoms)
+
+    def goal_text(self, text: DomainText) -> str:
+        """The goal in PDDL, with the names of ``text``."""
+        written = self._goal_texts.get(id(text))
+        if written is None:
+            written = "(and)" if self.goal.is_true() else _converter(text, self.goal.environment).convert(self.goal)
+            self._goal_texts[id(text)] = written
+        return written
 
 
-def build_problem(domain: Problem, problem: SymbolicProblem, costs: Mapping[str, int]) -> Problem:
-    """``domain`` with the objects, initial atoms and goal of ``problem``, and
-    the action ``costs`` (1 for the actions not named) to minimise."""
-    result = domain.clone()
-    result.name = "tampkit"
-    if costs:
-        unknown = sorted(set(costs) - {a.name for a in result.actions})
-        if unknown:
-            raise InputError(f"planner.params.action_costs: no action {unknown} in domain {problem.domain}")
-        em = result.environment.expression_manager
-        metric = MinimizeActionCosts(
-            {result.action(name): em.Int(cost) for name, cost in costs.items()}, default=em.Int(1)
-        )
-        result.add_quality_metric(metric)
-    types = {t.name: t for t in result.user_types}  # type: ignore[attr-defined]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        for name, type_name in sorted(problem.objects.items()):
-            type_ = types.get(type_name.lower())
-            if type_ is None:
-                raise InputError(
-                    f"object {name!r} has type {type_name!r}, which domain {problem.domain} does not declare "
-                    f"(types: {', '.join(sorted(types))})"
-                )
-            result.add_object(upm.Object(name.lower(), type_, result.environment))
-    for atom in sorted(problem.initial.atoms):
-        result.set_initial_value(ground_atom(result, atom, "initial state"), True)
-    result.add_goal(GoalTranslator(result, "goal").translate(problem.goal))
-    return result
+def _checked_objects(domain: Domain, objects: Mapping[str, str]) -> dict[str, str]:
+    """The objects by lower-case name with their types; :class:`InputError` for
+    an undeclared type, a name PDDL does not allow or one taken by the domain."""
+    checked: dict[str, str] = {}
+    for name, type_name in sorted(objects.items()):
+        lower, type_lower = name.lower(), type_name.lower()
+        if type_lower not in domain.types:
+            raise InputError(
+                f"object {name!r} has type {type_name!r}, which domain {domain.path} does not declare "
+                f"(types: {', '.join(sorted(domain.types))})"
+            )
+        if not _NAME.fullmatch(lower) or lower.startswith(PREFIX):
+            raise InputError(
+                f"object name {name!r}: a PDDL name is a letter and then letters, digits, '-' or '_', "
+                f"and does not start with {PREFIX!r}"
+            )
+        if lower in domain.constants or lower in checked:
+            raise InputError(f"object name {name!r} is used twice (the domain's constants: {sorted(domain.constants)})")
+        checked[lower] = type_lower
+    return checked
 
 
-def ground_atom(problem: Problem, atom: Atom, where: str) -> upm.FNode:
-    """The fluent expression of ``atom``; :class:`InputError` naming a wrong predicate, object or type."""
-    if not problem.has_fluent(atom.predicate):
-        known = ", ".join(sorted(f.name for f in problem.fluents))
-        raise InputError(f"{where} atom {atom}: predicate {atom.predicate!r} is not in the domain (it has: {known})")
-    fluent = problem.fluent(atom.predicate)
-    if fluent.arity != len(atom.args):
-        raise InputError(f"{where} atom {atom}: {atom.predicate!r} takes {fluent.arity} argument(s)")
-    objects = []
-    for name, param in zip(atom.args, fluent.signature, strict=True):
-        if not problem.has_object(name):
-            raise InputError(f"{where} atom {atom}: unknown object {name!r}")
-        obj = problem.object(name)
-        if not obj.type.is_subtype(param.type):  # type: ignore[attr-defined]
-            raise InputError(f"{where} atom {atom}: {name!r} is a {obj.type}, not a {param.type}")
-        objects.append(obj)
-    return fluent(*objects)  # type: ignore[no-any-return]
+def _converter(text: DomainText, environment: Environment) -> ConverterToPDDLString:
+    """unified-planning's expression writer with the PDDL names of ``text``."""
+
+    def name(item: object) -> str:
+        if isinstance(item, upm.Fluent):
+            return text.fluents[item.name]
+        if isinstance(item, upm.Variable):
+            return f"?{item.name}"
+        if isinstance(item, upm.Object):
+            return item.name
+        return text.types[item.name]  # type: ignore[attr-defined]
+
+    return ConverterToPDDLString(environment, name)
+
+
+@lru_cache(maxsize=FRAMES_KEPT)
+def frame(domain: Domain, objects: tuple[tuple[str, str], ...], goal: str) -> Frame:
+    """The frame for these objects and goal (kept for later calls)."""
+    return Frame(domain, dict(objects), goal)

@@ -2,7 +2,9 @@
 
 Registers the ``symk`` planner: one SymK run enumerates the cheapest plans
 with distinct action multisets, and each call returns the next one that asks
-something new of the geometry. Importing this module is cheap.
+something new of the geometry. Importing this module is cheap, and so is
+building the planner: like ``fast_downward`` it is a client of the planner
+worker process (:mod:`tampkit_plugins.fast_downward.client`).
 """
 
 from __future__ import annotations
@@ -14,12 +16,15 @@ from tampkit_plugins.fast_downward.params import SymkParams
 from tampkit import hookimpl
 from tampkit.components import ComponentContext, ComponentKind
 
+PLANNER = "tampkit_plugins.symk.planner:SymkPlanner"
+"""The planner the worker runs for ``symk``."""
+
 
 def build(context: ComponentContext) -> Any:
     """The ``symk`` planner for one run."""
-    from tampkit_plugins.symk.planner import SymkPlanner
+    from tampkit_plugins.fast_downward.client import PlannerClient
 
-    return SymkPlanner.from_context(context)
+    return PlannerClient.from_context("symk", PLANNER, SymkParams, context)
 
 
 @hookimpl

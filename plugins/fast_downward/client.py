@@ -1,0 +1,269 @@
+"""The symbolic planners as a run sees them: thin clients of a planner worker.
+
+Process layout::
+
+    main process (tampkit)        planner worker                   fork server, one per toolchain
+    PlannerClient, one per run -> python -m ...fast_downward.worker -> forkserver.py -> per call: translate,
+       (no unified-planning)      unified-planning: domain, checks,                     then exec the search
+                                  problems, plan checks; sessions
+
+The main process never imports unified-planning (its engines alone cost
+over a second to import). Building a planner returns at once: it starts the
+worker if this process has none yet and opens a session there, and the
+worker imports its libraries, parses and checks the domain and starts its
+fork server while the main process builds the other components (on the
+other core). The worker then lives as long as the main process and serves
+every planner built later (the runs of a sweep, a test session), each in
+its own session, so that a run's plans do not depend on the runs before it
+while the parsed domains, written domain files and fork servers are kept.
+
+Requests and results are the plain dataclasses of :mod:`tampkit.components`,
+pickled (:mod:`tampkit_plugins.fast_downward.protocol`). Bad input found in
+the worker is raised here as :class:`tampkit.errors.InputError` by
+:meth:`PlannerClient.plan`. Every wait is bounded by the request's time plus
+a grace (and, until the worker first answers, its startup allowance); a
+worker that ends or gives no answer in time is stopped, the call fails with
+reason ``planner_error``, and the next call starts a new worker.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import weakref
+from contextlib import suppress
+from dataclasses import replace
+from pathlib import Path
+
+from tampkit_plugins.fast_downward.params import PlannerParams
+from tampkit_plugins.fast_downward.protocol import Close, FrameReader, Open, Plan, Reply, frame, write
+from tampkit_plugins.fast_downward.results import planner_failure
+
+from tampkit import resources
+from tampkit.components import ComponentContext, StageStatus, SymbolicPlanRequest, SymbolicPlanResult, SymbolicProblem
+from tampkit.errors import InputError
+from tampkit.model import SymbolicState
+
+WORKER_MODULE = "tampkit_plugins.fast_downward.worker"
+STARTUP_SECONDS = 60.0
+"""How long the worker may take to import its libraries and answer its first message (about 1 s)."""
+GRACE_SECONDS = 5.0
+"""How long past a request's time the worker may take to answer."""
+LOG_CHARACTERS = 2000
+
+
+class WorkerLost(Exception):
+    """The worker ended or gave no answer in time (it has been stopped); ``log`` is the end of its stderr."""
+
+    def __init__(self, message: str, log: str) -> None:
+        super().__init__(message)
+        self.log = log
+
+
+class Worker:
+    """A planner worker process, started when this is made and stopped when
+    this is collected or the interpreter exits. One request at a time:
+    callers hold :attr:`lock` from sending to reading the reply."""
+
+    def __init__(self) -> None:
+        self._stderr = tempfile.TemporaryFile()  # noqa: SIM115  (open as long as the worker lives)
+        self.process = subprocess.Popen(
+            [sys.executable, "-P", "-m", WORKER_MODULE],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=self._stderr,
+            cwd=tempfile.gettempdir(),
+        )
+        assert self.process.stdin is not None and self.process.stdout is not None
+        os.set_blocking(self.process.stdin.fileno(), False)
+        self.owner = os.getpid()
+        self.lock = threading.Lock()
+        self._reader = FrameReader(self.process.stdout.fileno())
+        self._started = time.monotonic()
+        self._answered = False
+        self._seq = itertools.count()
+        self._replies: dict[int, Reply] = {}
+        self._finalizer = weakref.finalize(self, _stop, self.process, self.owner)
+
+    @property
+    def alive(self) -> bool:
+        """Whether the process runs (and belongs to this process, not to a fork of it)."""
+        return self._finalizer.alive and self.owner == os.getpid() and self.process.poll() is None
+
+    def _startup_left(self) -> float:
+        return 0.0 if self._answered else max(0.0, STARTUP_SECONDS - (time.monotonic() - self._started))
+
+    def send(self, message: Open | Plan) -> int:
+        """Send ``message`` (after closing the sessions of collected clients); its ``seq``."""
+        seq = next(self._seq)
+        closing = [_closed.pop() for _ in range(len(_closed))]
+        data = b"".join(frame((next(self._seq), Close(s))) for s in closing) + frame((seq, message))
+        assert self.process.stdin is not None
+        try:
+            write(self.process.stdin.fileno(), data, time.monotonic() + GRACE_SECONDS + self._startup_left())
+        except TimeoutError:
+            raise self._lost("the planner worker took no request", hung=True) from None
+        except BrokenPipeError:
+            raise self._lost("the planner worker ended") from None
+        return seq
+
+    def reply(self, seq: int, seconds: float) -> Reply:
+        """The reply to message ``seq`` within ``seconds`` (plus what is left
+        of the startup allowance until the worker first answers)."""
+        if seq in self._replies:
+            return self._replies.pop(seq)
+        limit = seconds + self._startup_left()
+        deadline = time.monotonic() + limit
+        while True:
+            try:
+                reply: Reply = self._reader.read(deadline)
+            except TimeoutError:
+                raise self._lost(f"the planner worker gave no answer within {limit:.1f} s", hung=True) from None
+            except EOFError:
+                raise self._lost("the planner worker ended") from None
+            self._answered = True
+            if reply.seq == seq:
+                return reply
+            self._replies[reply.seq] = reply
+
+    def _lost(self, what: str, hung: bool = False) -> WorkerLost:
+        """Stop the process (kill it if it ``hung``); the error saying what happened."""
+        if hung:
+            self.process.kill()
+        self._finalizer()
+        code = None if hung else self.process.returncode
+        if code is not None and code < 0:
+            ended = f" (killed by {signal.Signals(-code).name})"
+        elif code:
+            ended = f" (exit status {code})"
+        else:
+            ended = ""
+        self._stderr.seek(0, os.SEEK_END)
+        self._stderr.seek(max(0, self._stderr.tell() - LOG_CHARACTERS))
+        log = self._stderr.read().decode(errors="replace")
+        return WorkerLost(f"{what}{ended}; it was stopped and the next call starts a new one", log)
+
+
+def _stop(process: subprocess.Popen[bytes], owner: int) -> None:
+    """End the worker: closing its stdin ends it (and its fork servers); kill it if it does not."""
+    if owner != os.getpid():
+        return
+    if process.stdin is not None:
+        process.stdin.close()
+    try:
+        process.wait(timeout=2.0)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+    if process.stdout is not None:
+        process.stdout.close()
+
+
+_current: Worker | None = None
+_closed: list[int] = []
+"""Sessions whose clients were collected; closed with the next message (a
+finalizer must not write to the pipe, where another message may be half written)."""
+_sessions = itertools.count(1)
+
+
+def worker() -> Worker:
+    """This process's planner worker, started if it has none or it has ended."""
+    global _current
+    if _current is None or not _current.alive:
+        _current = Worker()
+    return _current
+
+
+class PlannerClient:
+    """A :class:`tampkit.components.SymbolicPlanner` that plans in the
+    planner worker, with the worker-side planner class ``factory``
+    (``module:Class``), ``params`` and the scene's ``movable`` objects;
+    ``check``, if given, is checked against its domain as soon as the worker
+    is up, and what is wrong with it is raised by the first :meth:`plan`."""
+
+    def __init__(
+        self,
+        name: str,
+        factory: str,
+        params: PlannerParams,
+        movable: frozenset[str] = frozenset(),
+        check: SymbolicProblem | None = None,
+    ) -> None:
+        self.name = name
+        self.params = params
+        self._open = Open(next(_sessions), factory, params, movable, check)
+        self._worker: Worker | None = None
+        self._opened: int | None = None
+        self._refusal: Reply | None = None
+        weakref.finalize(self, _closed.append, self._open.session)
+        current = worker()
+        with current.lock, suppress(WorkerLost):
+            self._connect(current)
+
+    @classmethod
+    def from_context(
+        cls, name: str, factory: str, params_type: type[PlannerParams], context: ComponentContext
+    ) -> PlannerClient:
+        """The planner for one run: the scene's movable objects may be marked
+        ``(movable x)``, and the configured domain is checked against the scene."""
+        params = params_type(**context.params)
+        check = None
+        if params.domain:
+            try:
+                path = resources.resolve(params.domain, resources.config_dir())
+            except FileNotFoundError as error:
+                raise InputError(f"planner.params.domain: {error}") from None
+            objects = {o.name: o.type for o in context.scene.objects}
+            check = SymbolicProblem(path, objects, SymbolicState(), context.scene.goal)
+        return cls(name, factory, params, frozenset(o.name for o in context.scene.objects if o.movable), check)
+
+    def _connect(self, current: Worker) -> None:
+        """Open this planner's session on ``current``."""
+        self._worker, self._opened, self._refusal = current, None, None
+        self._opened = current.send(self._open)
+
+    def plan(self, request: SymbolicPlanRequest) -> SymbolicPlanResult:
+        """The worker's answer to ``request``; :class:`InputError` for bad
+        input, a ``planner_error`` failure if the worker fails."""
+        try:
+            reply = self._exchange(request)
+        except WorkerLost as lost:
+            return self._failure(str(lost), request, lost.log)
+        if reply.bad_input is not None:
+            raise InputError(reply.bad_input)
+        if reply.error is not None:
+            return self._failure(f"the planner failed: {reply.error}", request, reply.traceback)
+        assert reply.result is not None
+        return reply.result
+
+    def _exchange(self, request: SymbolicPlanRequest) -> Reply:
+        current = worker()
+        with current.lock:
+            if self._worker is not current:
+                self._connect(current)
+            if self._opened is not None:
+                opened = current.reply(self._opened, GRACE_SECONDS)
+                self._opened = None
+                if opened.bad_input is not None or opened.error is not None:
+                    self._refusal = opened
+            if self._refusal is not None:
+                return self._refusal
+            seconds = max(0.0, request.deadline.bounded(self.params.time_limit))
+            return current.reply(current.send(Plan(self._open.session, _absolute(request))), seconds + GRACE_SECONDS)
+
+    def _failure(self, message: str, request: SymbolicPlanRequest, log: str) -> SymbolicPlanResult:
+        return planner_failure(self.name, StageStatus.FAILED, "planner_error", message, len(request.previous), log)
+
+
+def _absolute(request: SymbolicPlanRequest) -> SymbolicPlanRequest:
+    """``request`` with an absolute domain path (the worker runs elsewhere)."""
+    domain = Path(request.problem.domain)
+    if domain.is_absolute():
+        return request
+    return replace(request, problem=replace(request.problem, domain=domain.absolute()))
