@@ -12,9 +12,10 @@ import pytest
 from data import kuka_plans, motion_plans
 from tampkit_plugins.ompl import build as build_motion_planner
 from tampkit_plugins.ompl.params import OmplParams
-from tampkit_plugins.sapien_sim.arm_control import ArmControl
+from tampkit_plugins.sapien_sim.arm_control import ArmControl, idle_joints, rest_positions
 from tampkit_plugins.sapien_sim.params import SapienParams
 from tampkit_plugins.sapien_sim.simulator import make_simulator
+from tampkit_plugins.sapien_sim.urdf import robot_model
 from tampkit_plugins.sapien_sim.world import build_world
 
 from tampkit.components import ComponentContext, MotionRequest, SimulationRequest, StageStatus
@@ -52,6 +53,24 @@ def test_simulated_justin_puts_its_hands_where_the_planner_computes_them() -> No
             planned = arm.open.tool(q)[0]
             simulated = control.tool_pose(arm.spec).to_transformation_matrix()
             assert np.allclose(simulated, planned, atol=1e-4), arm.name
+
+
+def test_justin_with_its_idle_joints_welded_stands_where_the_driven_joints_put_it() -> None:
+    scene, robot = motion_plans.load("tray_a", "justin", ["scene.cups=1"])
+    model, left = robot_model(robot.urdf), robot.arms[0]
+    rng = np.random.default_rng(0)
+    given = {name: float(rng.uniform(low, high)) for name, (low, high) in model.limits.items()}
+    rest = rest_positions(model, robot, given)
+    locked = {name: rest[name] for name in idle_joints(model, (*left.joints, *left.gripper_joints))}
+    assert {"torso1", "torso4", "right_arm1"} <= set(locked) and "left_arm1" not in locked
+    poses = []
+    for welded in ({}, locked):
+        world = build_world(scene, robot, SapienParams(), welded)
+        ArmControl(world.robot, robot, SapienParams()).reset(given)
+        poses.append({link.name: link.entity_pose.to_transformation_matrix() for link in world.robot.links})
+    assert poses[0].keys() == poses[1].keys()
+    for name, pose in poses[0].items():
+        assert np.allclose(pose, poses[1][name], atol=1e-5), name
 
 
 @pytest.mark.slow

@@ -1,13 +1,15 @@
 """Driving the robot articulation: joint drives that follow trajectories,
 grippers that close and open, and the attachment of a grasped object.
 
-SAPIEN's URDF loader ignores ``<mimic>``: a coupled joint (Justin's torso4,
-which follows torso3) loads as an independent joint. The control keeps it at
+SAPIEN's URDF loader couples a ``<mimic>`` joint (Justin's torso4, which
+follows torso3) to its leader only by a soft tendon. The control keeps it at
 ``multiplier * leader + offset`` itself, as the motion planner's kinematics
-does, so the simulated robot stands in the posture that was planned."""
+does, so the simulated robot stands in the posture that was planned. Joints
+that a plan does not move are welded where :func:`rest_positions` puts them."""
 
 from __future__ import annotations
 
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,7 +17,7 @@ import numpy.typing as npt
 import sapien
 import sapien.physx as physx
 from tampkit_plugins.sapien_sim.params import SapienParams
-from tampkit_plugins.sapien_sim.urdf import Mimic, mimic_joints
+from tampkit_plugins.sapien_sim.urdf import Mimic, RobotModel, robot_model
 
 from tampkit.errors import InputError
 from tampkit.model import Trajectory
@@ -70,26 +72,46 @@ class TrajectoryProfile:
         return JointTargets(self.names, position, velocity)
 
 
-def check_robot(articulation: physx.PhysxArticulation, spec: RobotSpec) -> None:
+def check_robot(model: RobotModel, spec: RobotSpec) -> None:
     """Raise :class:`InputError` when the URDF lacks a joint or link the robot config names,
     or couples a joint to one that does not move."""
-    joints = {j.name for j in articulation.active_joints}
-    links = {link.name for link in articulation.links}
-    for mimic in mimic_joints(spec.urdf):
-        if mimic.joint in joints and mimic.leader not in joints:
+    for mimic in model.mimics:
+        if mimic.joint in model.limits and mimic.leader not in model.limits:
             raise InputError(
                 f"robot URDF {spec.urdf}: joint {mimic.joint!r} mimics {mimic.leader!r}, which is not a moving joint"
             )
     for arm in spec.arms:
         for joint in (*arm.joints, *arm.gripper_joints):
-            if joint not in joints:
+            if joint not in model.limits:
                 raise InputError(
                     f"robot {spec.name!r}, arm {arm.name!r}: joint {joint!r} is not a moving joint of {spec.urdf}"
                 )
-        if arm.tool_link not in links:
+        if arm.tool_link not in model.links:
             raise InputError(
                 f"robot {spec.name!r}, arm {arm.name!r}: tool link {arm.tool_link!r} is not in {spec.urdf}"
             )
+
+
+def rest_positions(model: RobotModel, spec: RobotSpec, given: Mapping[str, float]) -> dict[str, float]:
+    """Every moving joint's start: each arm joint at ``given`` (home where not
+    given), grippers open, every other joint (a torso, say) at ``given`` or 0
+    within its limits, and every coupled joint where its ``<mimic>`` puts it."""
+    positions = {name: given.get(name, float(np.clip(0.0, low, high))) for name, (low, high) in model.limits.items()}
+    for arm in spec.arms:
+        for name, home in zip(arm.joints, arm.home, strict=True):
+            positions[name] = given.get(name, home)
+        for name in arm.gripper_joints:
+            positions[name] = arm.gripper_open
+    for mimic in model.mimics:
+        if mimic.joint in positions and mimic.leader in positions:
+            positions[mimic.joint] = mimic.multiplier * positions[mimic.leader] + mimic.offset
+    return positions
+
+
+def idle_joints(model: RobotModel, moving: Collection[str]) -> frozenset[str]:
+    """The moving joints of the URDF that are not in ``moving`` and follow none of them."""
+    followers = {m.joint for m in model.mimics if m.leader in moving}
+    return frozenset(model.limits) - set(moving) - followers
 
 
 class ArmControl:
@@ -97,7 +119,8 @@ class ArmControl:
     bounded force, and a grasped object may be attached to the tool."""
 
     def __init__(self, articulation: physx.PhysxArticulation, spec: RobotSpec, params: SapienParams) -> None:
-        check_robot(articulation, spec)
+        self.model = robot_model(spec.urdf)
+        check_robot(self.model, spec)
         self.articulation = articulation
         self.spec = spec
         self._joints = {j.name: j for j in articulation.active_joints}
@@ -105,8 +128,8 @@ class ArmControl:
         self._links = {link.name: link for link in articulation.links}
         self.gripper_joints = frozenset(name for arm in spec.arms for name in arm.gripper_joints)
         self._mimics: dict[str, list[Mimic]] = {}
-        for mimic in mimic_joints(spec.urdf):
-            if mimic.joint in self._joints:
+        for mimic in self.model.mimics:
+            if mimic.joint in self._joints and mimic.leader in self._joints:
                 self._mimics.setdefault(mimic.leader, []).append(mimic)
         for name, joint in self._joints.items():
             if name in self.gripper_joints:
@@ -115,22 +138,10 @@ class ArmControl:
                 joint.set_drive_property(params.arm_stiffness, params.arm_damping, 1.0e6, "force")
         self._attachment: physx.PhysxDriveComponent | None = None
 
-    def reset(self, positions: dict[str, float]) -> None:
-        """Put every arm at the given positions (home where not given), grippers
-        open, every other joint (a torso, say) at 0 within its limits and every
-        coupled joint where its ``<mimic>`` puts it, at rest."""
-        qpos = np.asarray(self.articulation.qpos, dtype=np.float64)
-        for name, joint in self._joints.items():
-            lower, upper = joint.limits[0]
-            qpos[self._index[name]] = positions.get(name, float(np.clip(0.0, lower, upper)))
-        for arm in self.spec.arms:
-            for name, home in zip(arm.joints, arm.home, strict=True):
-                qpos[self._index[name]] = positions.get(name, home)
-            for name in arm.gripper_joints:
-                qpos[self._index[name]] = arm.gripper_open
-        for leader, mimics in self._mimics.items():
-            for mimic in mimics:
-                qpos[self._index[mimic.joint]] = mimic.multiplier * qpos[self._index[leader]] + mimic.offset
+    def reset(self, positions: Mapping[str, float]) -> None:
+        """Put every joint where :func:`rest_positions` puts it, at rest."""
+        rest = rest_positions(self.model, self.spec, positions)
+        qpos = np.array([rest[j.name] for j in self.articulation.active_joints], dtype=np.float64)
         self.articulation.set_qpos(qpos)
         self.articulation.set_qvel(np.zeros_like(qpos))
         for name, joint in self._joints.items():

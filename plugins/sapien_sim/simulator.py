@@ -1,13 +1,18 @@
 """The ``sapien`` simulator component: builds a fresh physics scene for each
-plan and executes it (see :mod:`tampkit_plugins.sapien_sim.execution`)."""
+plan and executes it (see :mod:`tampkit_plugins.sapien_sim.execution`).
+
+The robot's URDF is parsed once per process; each plan gets a new
+articulation in which the joints no trajectory of the plan moves are welded
+at their rest positions, which saves the solver their work."""
 
 from __future__ import annotations
 
 import dataclasses
 
-from tampkit_plugins.sapien_sim.arm_control import ArmControl, check_robot
+from tampkit_plugins.sapien_sim.arm_control import ArmControl, check_robot, idle_joints, rest_positions
 from tampkit_plugins.sapien_sim.execution import TIMEOUT, Execution
 from tampkit_plugins.sapien_sim.params import SapienParams
+from tampkit_plugins.sapien_sim.urdf import robot_model
 from tampkit_plugins.sapien_sim.world import build_world
 
 from tampkit.components import ComponentContext, SimulationRequest, SimulationResult, StageStatus
@@ -40,9 +45,7 @@ class SapienSimulator:
         self.robot = robot
         self.params = params
         if robot is not None:
-            world = build_world(scene, robot, params)
-            assert world.robot is not None
-            check_robot(world.robot, robot)
+            check_robot(robot_model(robot.urdf), robot)
 
     def simulate(self, request: SimulationRequest) -> SimulationResult:
         """Execute ``request.plan``; the result holds one simulated state per step."""
@@ -51,11 +54,13 @@ class SapienSimulator:
         if isinstance(use_robot, Failure):
             return SimulationResult(StageStatus.FAILED, failure=use_robot)
         robot = self.robot if use_robot else None
-        world = build_world(self.scene, robot, self.params)
+        start = self._start_positions(plan)
+        locked = self._locked_joints(plan, robot, start) if robot is not None else None
+        world = build_world(self.scene, robot, self.params, locked)
         control = None
         if robot is not None and world.robot is not None:
             control = ArmControl(world.robot, robot, self.params)
-            control.reset(self._start_positions(plan))
+            control.reset(start)
         outcome = Execution(world, control, plan.initial, self.params, request.deadline).run(plan)
         if outcome.failure is None:
             return SimulationResult(StageStatus.OK, states=outcome.states, tracks=outcome.tracks)
@@ -77,6 +82,20 @@ class SapienSimulator:
             f"steps {missing} of the plan have no trajectory while others have one",
             {"steps": missing},
         )
+
+    @staticmethod
+    def _locked_joints(plan: GeometricPlan, robot: RobotSpec, start: dict[str, float]) -> dict[str, float]:
+        """The rest position of every joint that neither a trajectory of the plan
+        moves nor belongs to the gripper of an arm that one moves."""
+        model = robot_model(robot.urdf)
+        moving: set[str] = set()
+        for step in plan.steps:
+            if step.trajectory is not None:
+                names = set(step.trajectory.joint_names)
+                moving |= names
+                moving.update(g for arm in robot.arms if set(arm.joints) <= names for g in arm.gripper_joints)
+        rest = rest_positions(model, robot, start)
+        return {name: rest[name] for name in idle_joints(model, moving)}
 
     @staticmethod
     def _start_positions(plan: GeometricPlan) -> dict[str, float]:

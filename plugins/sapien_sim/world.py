@@ -4,13 +4,14 @@ the robot as an articulation, without any render system."""
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import sapien
 import sapien.physx as physx
 from tampkit_plugins.sapien_sim.geometry import BoxPart, CylinderPart, Part, object_parts
 from tampkit_plugins.sapien_sim.params import SapienParams
-from tampkit_plugins.sapien_sim.urdf import load_articulation
+from tampkit_plugins.sapien_sim.urdf import robot_model
 
 from tampkit.model import GeometricState, Pose, Scene
 from tampkit.robot import RobotSpec
@@ -95,20 +96,16 @@ def _add_parts(
             )
 
 
-def _robot_mounted_links(robot: physx.PhysxArticulation) -> list[physx.PhysxArticulationLinkComponent]:
-    """The root link and every link joined to it by fixed joints only."""
-    mounted = [robot.root]
-    for link in robot.links:
-        parent = link.joint.parent_link
-        if parent is not None and link.joint.type == "fixed" and any(parent is m for m in mounted):
-            mounted.append(link)
-    return mounted
-
-
-def build_world(scene_spec: Scene, robot_spec: RobotSpec | None, params: SapienParams) -> World:
+def build_world(
+    scene_spec: Scene,
+    robot_spec: RobotSpec | None,
+    params: SapienParams,
+    locked: Mapping[str, float] | None = None,
+) -> World:
     """Build the scene at its initial poses: fixed objects as static bodies,
     movable ones as dynamic bodies, the robot with its root fixed at its base
-    pose, every robot link's gravity compensated."""
+    pose, the joints named in ``locked`` welded at the given positions, every
+    robot link's gravity compensated."""
     _configure_physx(params)
     scene = sapien.Scene([physx.PhysxCpuSystem()])
     scene.set_timestep(params.timestep)
@@ -132,11 +129,12 @@ def build_world(scene_spec: Scene, robot_spec: RobotSpec | None, params: SapienP
     links: list[physx.PhysxArticulationLinkComponent] = []
     mounted: list[physx.PhysxArticulationLinkComponent] = []
     if robot_spec is not None:
-        robot = load_articulation(scene, robot_spec.urdf)
+        model = robot_model(robot_spec.urdf)
+        robot = model.build(scene, locked or {})
         robot.set_root_pose(to_sapien(robot_spec.base))
         links = list(robot.links)
         for link in links:
             link.disable_gravity = True
             names[link] = f"{robot_spec.name}/{link.name}"
-        mounted = _robot_mounted_links(robot)
+        mounted = [link for link in links if link.name in model.mounted]
     return World(scene, bodies, robot, names, frozenset(links), frozenset(mounted))
