@@ -1,30 +1,31 @@
-"""Symbolic planning time for 1, 2, 4, 8 and 16 cups: Fast Downward (FF) against SymK (top-k),
-and against the same planner on unified-planning's stock Fast Downward engine.
+"""Symbolic planning time per call for 1, 4 and 8 cups, three ways side by side,
+and the time from starting the planner worker to its first plan.
 
 The problems come from the tray scene ``tray_a``: its tray, table and goal ("no cup
-touching the table"), with N stackable cups standing on the table. The planners are
-``fast_downward`` (tampkit's, which runs Fast Downward's translator and search binary
-through a fork server), ``fast_downward_stock`` (the same planner, problem, search
-configuration and translator options on unified-planning's stock engine,
-``OneshotPlanner(name="fast-downward")``, which starts the driver and the translator
-as Python processes per call: what a user of unified-planning would pick) and
-``symk``. For each planner and N it measures, in one process with the planner
-already built:
+touching the table"), with N stackable cups standing on the table. Per call (median
+of the repeats, in one warm process):
 
-* ``first``: the first plan (median of the repeats), the planner's own process
-  start, translation, search, validation and the visited states included;
-* ``second``: the plan after it, which must place the cups differently
-  (symbolic backtracking), and ``second_outcome``: ``ok`` or why there is none
-  (one cup has a single placement: Fast Downward proves it ``exhausted``,
-  SymK enumerates detours until its plan or time limit);
+* ``stock``: unified-planning's stock engine, ``OneshotPlanner(name="fast-downward")``
+  with the same search configuration and translator options, on the same problem
+  (parsed once from the PDDL tampkit writes), and its ``SequentialPlanValidator`` for
+  the states the plan visits: what a user of unified-planning would write. The
+  engine starts the Fast Downward driver and the translator as Python processes per call;
+* ``in_process``: tampkit's ``fast_downward`` planner called in this process (what
+  the worker does per call: the problem file, the fork server's translate and
+  search, the plan check and its states);
+* ``worker``: the planner as a run uses it, a client in this process of the planner
+  worker process: ``in_process`` plus the pipe round trip;
 
-and ``process``: a whole fresh Python process that builds the planner and plans
-once at once (interpreter start, imports and the fork server's start included).
+and ``second``: the next plan through the worker (symbolic backtracking, which
+compiles the first plan's placement out; one cup has no second placement, so that
+call proves it ``exhausted``). ``start_to_first_plan`` is measured in a fresh process:
+from building the client (which starts the worker) to the first plan, the worker's
+imports, domain parse and fork server start included.
 
-Targets (issue 5, issue 8): ``first`` well under 0.1 s for 1 to 4 cups and at most
-1 s for 8 and 16 cups. The figures are printed as JSON on the last line.
+Targets (issue 8): ``worker`` at most 0.05 s for 1 cup and 0.08 s for 4 cups. The
+figures are printed as JSON on the last line.
 
-    .venv/bin/python benchmarks/bench_symbolic.py [--repeats 3] [--cups 1 2 4 8 16] [--planners ...]
+    .venv/bin/python benchmarks/bench_symbolic.py [--repeats 10] [--cups 1 4 8]
 """
 
 from __future__ import annotations
@@ -34,29 +35,26 @@ import json
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
+import warnings
+from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 from omegaconf import OmegaConf
+from tampkit_plugins.fast_downward import PLANNER
+from tampkit_plugins.fast_downward.client import PlannerClient
+from tampkit_plugins.fast_downward.params import FastDownwardParams
 
 from tampkit import resources
-from tampkit.components import SymbolicPlanRequest, SymbolicProblem
+from tampkit.components import StageStatus, SymbolicPlanRequest, SymbolicProblem
 from tampkit.config import SceneConfig
 from tampkit.loading import scene_from_config
 from tampkit.model import SymbolicState
 
-PLANNERS = ("fast_downward", "fast_downward_stock", "symk")
-SMALL_CUPS = 4
-SETTLE_SECONDS = 0.5
-"""Pause between building a planner and its first call, as a run's earlier stages
-give it: ``fast_downward`` starts its fork server (about 0.1 s) when it is built."""
-TARGET_SMALL_SECONDS = 0.1
-TARGET_SECONDS = 1.0
-
-
-def target(cups: int) -> float:
-    """The most seconds a call may take for ``cups`` cups."""
-    return TARGET_SMALL_SECONDS if cups <= SMALL_CUPS else TARGET_SECONDS
+TARGETS = {1: 0.05, 4: 0.08}
+"""The most seconds a call through the worker may take, by number of cups."""
 
 
 def tray_problem(cups: int) -> SymbolicProblem:
@@ -71,117 +69,106 @@ def tray_problem(cups: int) -> SymbolicProblem:
     return SymbolicProblem(resources.config_dir() / "domain/cups.pddl", objects, SymbolicState.of(initial), scene.goal)
 
 
-def build(name: str, time_limit: float) -> Any:
-    """A planner with its default parameters and ``time_limit`` seconds per call."""
-    if name == "fast_downward":
-        from tampkit_plugins.fast_downward.params import FastDownwardParams
-        from tampkit_plugins.fast_downward.planner import FastDownwardPlanner
-
-        return FastDownwardPlanner(FastDownwardParams(time_limit=time_limit))
-    if name == "fast_downward_stock":
-        return stock_planner(time_limit)
-    from tampkit_plugins.fast_downward.params import SymkParams
-    from tampkit_plugins.symk.planner import SymkPlanner
-
-    return SymkPlanner(SymkParams(time_limit=time_limit))
+def median_seconds(call: Callable[[], Any], repeats: int) -> float:
+    """The median wall-clock seconds of ``call`` (after one call to warm up)."""
+    call()
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        call()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
 
 
-def stock_planner(time_limit: float) -> Any:
-    """tampkit's ``fast_downward`` planner with its engine replaced by
-    unified-planning's stock Fast Downward engine (same search and translator options)."""
-    from tampkit_plugins.fast_downward.compile import constrain
-    from tampkit_plugins.fast_downward.params import FastDownwardParams
+def stock_call(problem: SymbolicProblem, params: FastDownwardParams) -> Callable[[], Any]:
+    """One stock unified-planning call for ``problem``: plan, then validate for the states."""
     from tampkit_plugins.fast_downward.planner import FastDownwardPlanner
+    from unified_planning.engines.plan_validator import SequentialPlanValidator
+    from unified_planning.io import PDDLReader
     from unified_planning.shortcuts import OneshotPlanner, get_environment
 
-    class StockPlanner(FastDownwardPlanner):
-        """Plans with ``OneshotPlanner(name="fast-downward")``."""
-
-        def __init__(self, params: FastDownwardParams) -> None:
-            super().__init__(params)
-            options = {
-                "fast_downward_search_config": "".join(params.search.split()),
-                "fast_downward_translate_options": list(params.translate_options),
-            }
-            get_environment().credits_stream = None
-            self.stock = OneshotPlanner(name="fast-downward", params=options)
-
-        def search(self, task: Any, request: Any, seconds: float) -> Any:
-            problem = constrain(task.problem, task.patterns, self.placements) if task.patterns else task.problem
-            return self.outcome(task, self.stock.solve(problem, timeout=seconds), request)
-
-    return StockPlanner(FastDownwardParams(time_limit=time_limit))
-
-
-def timed_plans(name: str, cups: int, time_limit: float) -> dict[str, Any]:
-    """Seconds for the first and the second plan of a fresh planner, how the
-    second call ended (``ok``, or a failure reason: for one cup no second
-    placement exists), and the first plan's length."""
-    planner = build(name, time_limit)
-    problem = tray_problem(cups)
-    planner.check(problem)  # as a run builds its planner: the domain is parsed and checked
-    time.sleep(SETTLE_SECONDS)
-    start = time.perf_counter()
-    first = planner.plan(SymbolicPlanRequest(problem))
-    middle = time.perf_counter()
-    if first.failure is not None:
-        return {"first": middle - start, "outcome": first.failure.reason}
-    second = planner.plan(SymbolicPlanRequest(problem, (first.plan,)))
-    end = time.perf_counter()
-    return {
-        "first": middle - start,
-        "outcome": "ok",
-        "actions": len(first.plan.actions),
-        "second": end - middle,
-        "second_outcome": "ok" if second.failure is None else second.failure.reason,
+    planner = FastDownwardPlanner(params)
+    task = planner.task(SymbolicPlanRequest(problem))
+    domain = planner.domain_text(task)
+    with tempfile.TemporaryDirectory() as directory, warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        (Path(directory) / "domain.pddl").write_text(domain.text)
+        (Path(directory) / "problem.pddl").write_text(planner.problem_text(task, domain))
+        parsed = PDDLReader().parse_problem(f"{directory}/domain.pddl", f"{directory}/problem.pddl")
+    get_environment().credits_stream = None
+    options = {
+        "fast_downward_search_config": "".join(params.search.split()),
+        "fast_downward_translate_options": list(params.translate_options),
     }
+    engine = OneshotPlanner(name="fast-downward", params=options)
+    validator = SequentialPlanValidator(environment=parsed.environment)
+
+    def call() -> Any:
+        result = engine.solve(parsed, timeout=params.time_limit)
+        assert result.plan is not None, result.status
+        return validator.validate(parsed, result.plan).trace
+
+    return call
 
 
-def process_seconds(name: str, cups: int, time_limit: float) -> float:
-    """Wall-clock seconds of a fresh process that builds the planner and plans once."""
+def planner_call(planner: Any, problem: SymbolicProblem) -> Callable[[], Any]:
+    """One first-plan call of ``planner`` for ``problem``."""
+
+    def call() -> Any:
+        result = planner.plan(SymbolicPlanRequest(problem))
+        assert result.status is StageStatus.OK, result.failure
+        return result.plan
+
+    return call
+
+
+def start_to_first_plan(cups: int) -> float:
+    """Seconds from building a client (the worker starts) to its first plan, in a fresh process."""
     code = (
-        "import sys; sys.path.insert(0, 'benchmarks'); import bench_symbolic as b; "
-        f"p = b.build({name!r}, {time_limit}); r = p.plan(b.SymbolicPlanRequest(b.tray_problem({cups})))"
+        "import sys, time; sys.path.insert(0, 'benchmarks'); import bench_symbolic as b; "
+        f"problem = b.tray_problem({cups}); start = time.perf_counter(); "
+        "planner = b.PlannerClient('fast_downward', b.PLANNER, b.FastDownwardParams(), check=problem); "
+        "assert planner.plan(b.SymbolicPlanRequest(problem)).plan is not None; print(time.perf_counter() - start)"
     )
-    start = time.perf_counter()
-    subprocess.run([sys.executable, "-c", code], check=False)
-    return time.perf_counter() - start
+    run = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+    return float(run.stdout.split()[-1])
 
 
 def main() -> None:
     """Run the comparison and print the figures."""
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--cups", type=int, nargs="+", default=[1, 2, 4, 8, 16])
-    parser.add_argument("--time-limit", type=float, default=10.0, help="seconds per planner call")
-    parser.add_argument("--planners", nargs="+", choices=PLANNERS, default=list(PLANNERS))
+    parser.add_argument("--repeats", type=int, default=10)
+    parser.add_argument("--cups", type=int, nargs="+", default=[1, 4, 8])
+    parser.add_argument("--starts", type=int, default=3, help="fresh processes for start_to_first_plan")
     args = parser.parse_args()
-    figures: dict[str, Any] = {
-        "unit": "seconds",
-        "target": {f"<={SMALL_CUPS} cups": TARGET_SMALL_SECONDS, "more cups": TARGET_SECONDS},
-        "repeats": args.repeats,
-    }
-    for name in args.planners:
-        rows = {}
-        for cups in args.cups:
-            runs = [timed_plans(name, cups, args.time_limit) for _ in range(args.repeats)]
-            row = dict(runs[0])
-            for key in ("first", "second"):
-                if key in row:
-                    row[key] = round(statistics.median(r.get(key, 0.0) for r in runs), 3)
-            row["process"] = round(process_seconds(name, cups, args.time_limit), 3)
-            rows[str(cups)] = row
-            print(f"{name:14s} {cups:2d} cups: {row}", flush=True)
-        figures[name] = rows
-    figures["meets_target"] = {
-        name: all(
-            figures[name][str(c)]["outcome"] == "ok"
-            and figures[name][str(c)]["first"] <= target(c)
-            and (figures[name][str(c)]["second_outcome"] != "ok" or figures[name][str(c)]["second"] <= target(c))
-            for c in args.cups
+    from tampkit_plugins.fast_downward.planner import FastDownwardPlanner
+
+    params = FastDownwardParams()
+    in_process = FastDownwardPlanner(params)
+    worker = PlannerClient("fast_downward", PLANNER, params)
+    figures: dict[str, Any] = {"unit": "seconds", "targets": {f"{c} cups": t for c, t in TARGETS.items()}}
+    print(f"{'cups':>4} {'stock':>8} {'in_process':>10} {'worker':>8} {'second':>8}  second_outcome")
+    for cups in args.cups:
+        problem = tray_problem(cups)
+        first = worker.plan(SymbolicPlanRequest(problem)).plan
+        second = worker.plan(SymbolicPlanRequest(problem, (first,)))
+        row = {
+            "stock": median_seconds(stock_call(problem, params), max(3, args.repeats // 3)),
+            "in_process": median_seconds(planner_call(in_process, problem), args.repeats),
+            "worker": median_seconds(planner_call(worker, problem), args.repeats),
+            "second": median_seconds(lambda p=problem, f=first: worker.plan(SymbolicPlanRequest(p, (f,))), 3),
+            "second_outcome": "ok" if second.failure is None else second.failure.reason,
+        }
+        figures[str(cups)] = {k: round(v, 4) if isinstance(v, float) else v for k, v in row.items()}
+        print(
+            f"{cups:4d} {row['stock']:8.3f} {row['in_process']:10.3f} {row['worker']:8.3f} {row['second']:8.3f}"
+            f"  {row['second_outcome']}",
+            flush=True,
         )
-        for name in args.planners
-    }
+    starts = [start_to_first_plan(1) for _ in range(args.starts)]
+    figures["start_to_first_plan"] = round(statistics.median(starts), 3)
+    print(f"worker start to first plan (1 cup, fresh process): {figures['start_to_first_plan']:.3f} s")
+    figures["meets_target"] = all(figures[str(c)]["worker"] <= t for c, t in TARGETS.items() if str(c) in figures)
     print(json.dumps(figures))
 
 

@@ -7,7 +7,9 @@ import subprocess
 import sys
 import threading
 import time
+from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import pytest
 from omegaconf import OmegaConf
@@ -31,7 +33,7 @@ from tampkit.components import (
 from tampkit.config import SceneConfig
 from tampkit.errors import InputError
 from tampkit.loading import scene_from_config
-from tampkit.model import Atom, Failure, Stage, SymbolicPlan, SymbolicState
+from tampkit.model import Atom, Failure, Stage, SymbolicAction, SymbolicPlan, SymbolicState
 from tampkit.timing import Deadline
 
 DOMAIN = resources.config_dir() / "domain" / "cups.pddl"
@@ -314,14 +316,15 @@ def client(params: FastDownwardParams | None = None, check: SymbolicProblem | No
     return PlannerClient("fast_downward", PLANNER, params or FastDownwardParams(), check=check)
 
 
-def test_the_worker_gives_the_plans_the_planner_gives(planner: FastDownwardPlanner) -> None:
-    prob = problem(3, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")
-    through_worker, here = client(), FastDownwardPlanner(FastDownwardParams())
-    remote, local = [], []
-    for _ in range(3):
-        remote.append(solve(through_worker, prob, *remote))  # type: ignore[arg-type]
-        local.append(solve(here, prob, *local))
-    assert remote == local
+def test_the_worker_gives_the_plans_and_failures_the_planner_gives() -> None:
+    prob = problem(2, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")
+    remote = every_plan(client(), prob)
+    assert remote == every_plan(FastDownwardPlanner(FastDownwardParams()), prob)
+    assert len(remote[0]) == 3 and remote[1].failure is not None and remote[1].failure.reason == "exhausted"
+    first = remote[0][0]
+    failure = Failure(Stage.GEOMETRY, "no_geometry", "", {"state": len(first.states) - 1, "objects": ["cup1", "cup2"]})
+    request = SymbolicPlanRequest(prob, (first,), (failure,))
+    assert client().plan(request) == FastDownwardPlanner(FastDownwardParams()).plan(request)
 
 
 def test_bad_input_found_by_the_worker_is_raised_by_plan() -> None:
@@ -384,3 +387,41 @@ print(pid, *open(f"/proc/{{pid}}/task/{{pid}}/children").read().split())
     time.sleep(0.5)
     for pid in pids:
         assert not Path(f"/proc/{pid}").exists() or "zombie" in Path(f"/proc/{pid}/status").read_text()
+
+
+def test_plans_and_their_states_agree_with_unified_plannings_validator(tmp_path: Path) -> None:
+    """tampkit checks plans with the domain's actions compiled to functions;
+    unified-planning's validator, on the PDDL tampkit writes, must agree."""
+    from unified_planning.engines.plan_validator import SequentialPlanValidator
+    from unified_planning.engines.results import ValidationResultStatus
+    from unified_planning.io import PDDLReader
+    from unified_planning.plans import ActionInstance, SequentialPlan
+
+    goal = f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})"
+    planner = FastDownwardPlanner(FastDownwardParams(), movable=frozenset({"box", "cup1", "cup2"}))
+    cleared, nested = problem(2, goal, extra={"box": "obstacle"}), problem(3, goal)
+    first, individual = solve(planner, cleared), solve(planner, nested)
+    failure = Failure(Stage.GEOMETRY, "no_geometry", "", {"state": len(first.states) - 1, "objects": ["cup1", "cup2"]})
+    requests = [SymbolicPlanRequest(cleared, (first,), (failure,)), SymbolicPlanRequest(nested, (individual,))]
+    for request in requests:
+        plan = planner.plan(request).plan
+        assert plan is not None
+        task = replace(planner.task(request), patterns=())
+        domain = planner.domain_text(task)
+        (tmp_path / "domain.pddl").write_text(domain.text)
+        (tmp_path / "problem.pddl").write_text(planner.problem_text(task, domain))
+        parsed = PDDLReader().parse_problem(str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"))
+        validator = SequentialPlanValidator(environment=parsed.environment)
+
+        def validate(actions: list[SymbolicAction], parsed: Any = parsed, validator: Any = validator) -> Any:
+            steps = [ActionInstance(parsed.action(a.name), [parsed.object(o) for o in a.args]) for a in actions]
+            return validator.validate(parsed, SequentialPlan(steps, parsed.environment))
+
+        result = validate(list(plan.actions))
+        assert result.status is ValidationResultStatus.VALID
+        atoms = {f: Atom(f.fluent().name, tuple(a.object().name for a in f.args)) for f in parsed.initial_values}
+        for ours, theirs in zip(plan.states, result.trace, strict=True):
+            assert ours.atoms == {atom for f, atom in atoms.items() if theirs.get_value(f).is_true()}
+        swapped = [plan.actions[1], plan.actions[0], *plan.actions[2:]]
+        assert planner.checked(task, [(a.name, a.args) for a in swapped])[0] is None
+        assert validate(swapped).status is ValidationResultStatus.INVALID

@@ -69,11 +69,15 @@ class Reply:
     traceback: str = ""
 
 
-def _proxy(mapping: MappingProxyType[Any, Any]) -> tuple[Any, ...]:
-    return MappingProxyType, (dict(mapping),)
+def _proxy(items: dict[Any, Any]) -> MappingProxyType[Any, Any]:
+    return MappingProxyType(items)
 
 
-_DISPATCH = {**copyreg.dispatch_table, MappingProxyType: _proxy}
+def _reduce_proxy(mapping: MappingProxyType[Any, Any]) -> tuple[Any, ...]:
+    return _proxy, (dict(mapping),)
+
+
+_DISPATCH = {**copyreg.dispatch_table, MappingProxyType: _reduce_proxy}
 """Failure details are read-only mappings, which pickle does not handle by itself."""
 
 

@@ -47,6 +47,14 @@ def _answer(seq: int, message: Open | Plan, sessions: dict[int, Any]) -> Reply:
         return Reply(seq, error=f"{type(error).__name__}: {error}", traceback=traceback.format_exc())
 
 
+def _framed(reply: Reply) -> bytes:
+    """``reply`` as a frame, or an error reply if it cannot be sent."""
+    try:
+        return frame(reply)
+    except Exception as error:
+        return frame(Reply(reply.seq, error=f"the reply could not be sent: {error}", traceback=traceback.format_exc()))
+
+
 def serve() -> None:
     """Answer messages until stdin closes."""
     replies = os.fdopen(os.dup(sys.stdout.fileno()), "wb")
@@ -59,7 +67,7 @@ def serve() -> None:
         if isinstance(message, Close):
             sessions.pop(message.session, None)
             continue
-        replies.write(frame(_answer(seq, message, sessions)))
+        replies.write(_framed(_answer(seq, message, sessions)))
         replies.flush()
 
 
