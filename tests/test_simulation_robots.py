@@ -67,8 +67,7 @@ def test_justin_with_its_idle_joints_welded_stands_where_the_driven_joints_put_i
     for welded in ({}, locked):
         world = build_world(scene, robot, SapienParams(), welded)
         ArmControl(world.robot, robot, SapienParams()).reset(given)
-        poses.append({link.name: link.entity_pose.to_transformation_matrix() for link in world.robot.links})
-    assert poses[0].keys() == poses[1].keys()
+        poses.append({name: world.robot.pose(name).to_transformation_matrix() for name in model.links})
     for name, pose in poses[0].items():
         assert np.allclose(pose, poses[1][name], atol=1e-5), name
 

@@ -17,7 +17,7 @@ import numpy.typing as npt
 import sapien
 import sapien.physx as physx
 from tampkit_plugins.sapien_sim.params import SapienParams
-from tampkit_plugins.sapien_sim.urdf import Mimic, RobotModel, robot_model
+from tampkit_plugins.sapien_sim.urdf import BuiltRobot, Mimic, RobotModel, robot_model
 
 from tampkit.errors import InputError
 from tampkit.model import Trajectory
@@ -118,14 +118,14 @@ class ArmControl:
     """The robot's drives: arm joints track targets, grippers close with a
     bounded force, and a grasped object may be attached to the tool."""
 
-    def __init__(self, articulation: physx.PhysxArticulation, spec: RobotSpec, params: SapienParams) -> None:
+    def __init__(self, robot: BuiltRobot, spec: RobotSpec, params: SapienParams) -> None:
         self.model = robot_model(spec.urdf)
         check_robot(self.model, spec)
-        self.articulation = articulation
+        self.robot = robot
+        self.articulation = articulation = robot.articulation
         self.spec = spec
         self._joints = {j.name: j for j in articulation.active_joints}
         self._index = {j.name: i for i, j in enumerate(articulation.active_joints)}
-        self._links = {link.name: link for link in articulation.links}
         self.gripper_joints = frozenset(name for arm in spec.arms for name in arm.gripper_joints)
         self._mimics: dict[str, list[Mimic]] = {}
         for mimic in self.model.mimics:
@@ -182,16 +182,16 @@ class ArmControl:
 
     def tool_pose(self, arm: ArmSpec) -> sapien.Pose:
         """The tool link's pose in the world."""
-        return self._links[arm.tool_link].entity_pose
+        return self.robot.pose(arm.tool_link)
 
     def attach(self, arm: ArmSpec, body: physx.PhysxRigidDynamicComponent) -> sapien.Pose:
         """Hold ``body`` where it is relative to the tool with a stiff 6-D spring;
         returns the object's pose in the tool frame."""
-        tool = self._links[arm.tool_link]
-        in_tool = tool.entity_pose.inv() * body.entity_pose
+        link, offset = self.robot.frames[arm.tool_link]
+        in_tool = self.tool_pose(arm).inv() * body.entity_pose
         drive = physx.PhysxDriveComponent(body)
-        drive.parent = tool
-        drive.pose_in_parent = in_tool
+        drive.parent = link
+        drive.pose_in_parent = offset * in_tool
         drive.pose_in_child = sapien.Pose()
         for axis in ("x", "y", "z"):
             getattr(drive, f"set_drive_property_{axis}")(_ATTACH_STIFFNESS, _ATTACH_DAMPING)

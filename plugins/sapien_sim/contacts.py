@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import sapien.physx as physx
 from tampkit_plugins.sapien_sim.world import World
 
 
@@ -45,29 +46,27 @@ class ContactWatch:
         self._static = static_names
 
     def touching(self, name: str) -> set[str]:
-        """The names of every body in contact with the body ``name`` now."""
+        """The names of every body (every robot link) in contact with the body ``name`` now."""
         body = self._world.component(name)
-        names = self._world.names
         found = set()
         for contact in self._world.scene.get_contacts():
             a, b = contact.bodies
             if (a is body or b is body) and min(p.separation for p in contact.points) < self._distance:
-                found.add(names[b if a is body else a])
+                found.add(self._name(contact, 1 if a is body else 0))
         return found
 
     def unplanned(self, rules: ContactRules) -> Contact | None:
         """The deepest contact that ``rules`` do not allow, if any."""
         world = self._world
-        robot, names = world.robot_links, world.names
+        robot = world.robot_links
         held = world.component(rules.held) if rules.held is not None else None
         worst: Contact | None = None
         for contact in world.scene.get_contacts():
             a, b = contact.bodies
-            a_robot, b_robot = a in robot, b in robot
-            if a_robot == b_robot and held is not a and held is not b:
+            if (a in robot) == (b in robot) and held is not a and held is not b:
                 continue
-            name_a, name_b = names[a], names[b]
-            if rules.permits(name_a, name_b) or self._mounted_on_static(a, b, name_a, name_b):
+            name_a, name_b = self._name(contact, 0), self._name(contact, 1)
+            if rules.permits(name_a, name_b) or self._mounted_on_static(contact, name_a, name_b):
                 continue
             separation = min(p.separation for p in contact.points)
             if separation >= self._distance:
@@ -76,6 +75,14 @@ class ContactWatch:
                 worst = Contact(name_a, name_b, max(0.0, -float(separation)))
         return worst
 
-    def _mounted_on_static(self, a: object, b: object, name_a: str, name_b: str) -> bool:
+    def _name(self, contact: physx.PhysxContact, side: int) -> str:
+        """The name of one side of a contact: the body's, or on the robot the link's that owns the shape."""
+        body = contact.bodies[side]
+        if body in self._world.robot_links:
+            return self._world.shape_names[contact.shapes[side]]
+        return self._world.names[body]
+
+    def _mounted_on_static(self, contact: physx.PhysxContact, name_a: str, name_b: str) -> bool:
         mounted = self._world.mounted
-        return (a in mounted and name_b in self._static) or (b in mounted and name_a in self._static)
+        first, second = contact.shapes
+        return (first in mounted and name_b in self._static) or (second in mounted and name_a in self._static)

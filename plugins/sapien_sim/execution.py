@@ -82,8 +82,12 @@ class Execution:
         self.fixed = fixed
         self.params = params
         self.deadline = deadline
-        self.robot_links = frozenset(world.names[link] for link in world.robot_links)
-        static = frozenset(world.names.values()) - set(world.bodies) - self.robot_links
+        self.robot_links = world.robot_names
+        static = (
+            frozenset(world.names.values())
+            - set(world.bodies)
+            - frozenset(world.names[link] for link in world.robot_links)
+        )
         self.watch = ContactWatch(world, params.contact_distance, static)
         self.recorder = TrackRecorder(world, fixed)
         self.time = 0.0
@@ -271,7 +275,7 @@ class Execution:
         for count in range(steps):
             if before_step is not None:
                 before_step()
-            self.world.step()
+            self.world.step(self.params.timestep)
             self.ticks += 1
             self.time += self.params.timestep
             if self.ticks % self.track_every == 0:

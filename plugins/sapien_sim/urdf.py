@@ -4,7 +4,10 @@ SAPIEN's loader needs a render device for ``<visual>`` elements, so they are
 stripped first; mesh paths are made absolute so the stripped copy can live
 in a temporary directory. A URDF is parsed once per process (per file
 version); every simulation builds a fresh articulation from the parsed
-model, with the joints its plan does not move locked.
+model, with the joints its plan does not move welded. PhysX spends its
+articulation work per link, so every link held by a fixed (or welded) joint
+is merged into the nearest ancestor that moves: its shapes join that link's,
+and :class:`BuiltRobot` still finds it by name.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from pathlib import Path
 
 import sapien
 import sapien.physx as physx
-from sapien.wrapper.articulation_builder import ArticulationBuilder, JointRecord
+from sapien.wrapper.articulation_builder import ArticulationBuilder, JointRecord, LinkBuilder
 
 from tampkit.errors import InputError
 
@@ -102,19 +105,79 @@ class RobotModel:
     mounted: frozenset[str]
     _builder: ArticulationBuilder
 
-    def build(self, scene: sapien.Scene, locked: Mapping[str, float]) -> physx.PhysxArticulation:
+    def build(self, scene: sapien.Scene, locked: Mapping[str, float]) -> BuiltRobot:
         """A new articulation in ``scene``, its root fixed, every joint named in
-        ``locked`` welded at the given position (a coupling of a locked joint is dropped)."""
+        ``locked`` welded at the given position (a coupling of a locked joint is
+        dropped) and every link without a moving joint merged into its parent."""
         builder = ArticulationBuilder().set_scene(scene)
+        merged = _MergedLinks(locked)
         for link in self._builder.link_builders:
-            copied = copy.copy(link)
-            if link.joint_record.name in locked:
-                copied.joint_record = _welded(link.joint_record, locked[link.joint_record.name])
-            builder.link_builders.append(copied)
+            merged.add(link)
+        builder.link_builders = merged.kept
         builder.mimic_joint_records = [
             m for m in self._builder.mimic_joint_records if m.joint not in locked and m.mimic not in locked
         ]
-        return builder.build(fix_root_link=True)
+        articulation = builder.build(fix_root_link=True)
+        bodies = {body.name: body for body in articulation.links}
+        frames = {name: (bodies[owner.name], offset) for name, (owner, offset) in merged.owners.items()}
+        shapes = {}
+        for owner in merged.kept:
+            shapes.update(zip(bodies[owner.name].collision_shapes, merged.shape_links[owner.name], strict=True))
+        return BuiltRobot(articulation, frames, shapes)
+
+
+class _MergedLinks:
+    """The link builders of an articulation in which every link held by a
+    fixed joint (or one in ``locked``, welded there) is part of its parent."""
+
+    def __init__(self, locked: Mapping[str, float]) -> None:
+        self._locked = locked
+        self.kept: list[LinkBuilder] = []
+        self.owners: dict[str, tuple[LinkBuilder, sapien.Pose]] = {}
+        """Each URDF link's kept builder and its pose in that builder's frame."""
+        self.shape_links: dict[str, list[str]] = {}
+        """For each kept builder, the URDF link of each of its collision shapes, in order."""
+
+    def add(self, link: LinkBuilder) -> None:
+        """Add ``link``, whose parent was added before it."""
+        record = link.joint_record
+        if record.name in self._locked:
+            record = _welded(record, self._locked[record.name])
+        if link.parent is not None and record.joint_type == "fixed":
+            self._merge(link, record)
+            return
+        kept = copy.copy(link)
+        kept.index, kept.joint_record = len(self.kept), record
+        kept.collision_records = list(link.collision_records)
+        if link.parent is not None:
+            kept.parent, offset = self.owners[link.parent.name]
+            kept.joint_record = dataclasses.replace(record, pose_in_parent=offset * record.pose_in_parent)
+        self.kept.append(kept)
+        self.owners[link.name] = (kept, sapien.Pose())
+        self.shape_links[link.name] = [link.name] * len(link.collision_records)
+
+    def _merge(self, link: LinkBuilder, record: JointRecord) -> None:
+        owner, offset = self.owners[link.parent.name]
+        in_owner = offset * record.pose_in_parent * record.pose_in_child.inv()
+        owner.collision_records.extend(dataclasses.replace(r, pose=in_owner * r.pose) for r in link.collision_records)
+        self.shape_links[owner.name].extend([link.name] * len(link.collision_records))
+        self.owners[link.name] = (owner, in_owner)
+
+
+@dataclass(frozen=True)
+class BuiltRobot:
+    """An articulation built from a :class:`RobotModel`, and where each URDF
+    link ended up: on which articulation link, at which offset from it, and
+    which collision shapes are its own."""
+
+    articulation: physx.PhysxArticulation
+    frames: Mapping[str, tuple[physx.PhysxArticulationLinkComponent, sapien.Pose]]
+    shape_links: Mapping[physx.PhysxCollisionShape, str]
+
+    def pose(self, link: str) -> sapien.Pose:
+        """The world pose of the URDF link ``link``."""
+        body, offset = self.frames[link]
+        return body.entity_pose * offset
 
 
 def _welded(record: JointRecord, position: float) -> JointRecord:

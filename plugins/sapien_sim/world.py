@@ -11,7 +11,7 @@ import sapien
 import sapien.physx as physx
 from tampkit_plugins.sapien_sim.geometry import BoxPart, CylinderPart, Part, object_parts
 from tampkit_plugins.sapien_sim.params import SapienParams
-from tampkit_plugins.sapien_sim.urdf import robot_model
+from tampkit_plugins.sapien_sim.urdf import BuiltRobot, robot_model
 
 from tampkit.model import GeometricState, Pose, Scene
 from tampkit.robot import RobotSpec
@@ -40,20 +40,29 @@ def from_sapien(pose: sapien.Pose) -> Pose:
 @dataclass
 class World:
     """A built physics scene: the SAPIEN scene, the dynamic bodies by object
-    name, the robot (``None`` without one), and the name of every body keyed
-    by its physics component (SAPIEN hands back the same Python objects in
-    contacts, so identity lookups name them)."""
+    name, the robot (``None`` without one), the name of every body keyed by
+    its physics component and, on the robot, of every collision shape by the
+    shape (SAPIEN hands back the same Python objects in contacts, so identity
+    lookups name them; a robot shape is named by the URDF link it belongs to)."""
 
     scene: sapien.Scene
     bodies: dict[str, physx.PhysxRigidDynamicComponent]
-    robot: physx.PhysxArticulation | None
+    robot: BuiltRobot | None
     names: dict[physx.PhysxRigidBaseComponent, str]
     robot_links: frozenset[physx.PhysxRigidBaseComponent]
-    mounted: frozenset[physx.PhysxRigidBaseComponent]
-    """Robot links rigidly fixed to the world (the root and what is welded to it)."""
+    shape_names: dict[physx.PhysxCollisionShape, str]
+    mounted: frozenset[physx.PhysxCollisionShape]
+    """Robot shapes rigidly fixed to the world by the URDF (the root link and what its fixed joints hold)."""
 
-    def step(self) -> None:
-        """Advance the physics by one time step."""
+    def __post_init__(self) -> None:
+        self._components = {name: component for component, name in self.names.items()}
+        self._timestep = self.scene.timestep
+
+    def step(self, timestep: float) -> None:
+        """Advance the physics by ``timestep`` seconds."""
+        if timestep != self._timestep:
+            self.scene.set_timestep(timestep)
+            self._timestep = timestep
         self.scene.step()
 
     def state(self, static: GeometricState) -> GeometricState:
@@ -62,7 +71,12 @@ class World:
 
     def component(self, name: str) -> physx.PhysxRigidBaseComponent:
         """The physics component of the body called ``name``."""
-        return next(c for c, n in self.names.items() if n == name)
+        return self._components[name]
+
+    @property
+    def robot_names(self) -> frozenset[str]:
+        """The names of the robot's links that have collision shapes."""
+        return frozenset(self.shape_names.values())
 
 
 def _configure_physx(params: SapienParams) -> None:
@@ -127,14 +141,18 @@ def build_world(
             bodies[obj.name] = component
     robot = None
     links: list[physx.PhysxArticulationLinkComponent] = []
-    mounted: list[physx.PhysxArticulationLinkComponent] = []
+    shape_names: dict[physx.PhysxCollisionShape, str] = {}
+    mounted: set[physx.PhysxCollisionShape] = set()
     if robot_spec is not None:
         model = robot_model(robot_spec.urdf)
         robot = model.build(scene, locked or {})
-        robot.set_root_pose(to_sapien(robot_spec.base))
-        links = list(robot.links)
+        robot.articulation.set_root_pose(to_sapien(robot_spec.base))
+        links = list(robot.articulation.links)
         for link in links:
             link.disable_gravity = True
             names[link] = f"{robot_spec.name}/{link.name}"
-        mounted = [link for link in links if link.name in model.mounted]
-    return World(scene, bodies, robot, names, frozenset(links), frozenset(mounted))
+        for shape, link_name in robot.shape_links.items():
+            shape_names[shape] = f"{robot_spec.name}/{link_name}"
+            if link_name in model.mounted:
+                mounted.add(shape)
+    return World(scene, bodies, robot, names, frozenset(links), shape_names, frozenset(mounted))
