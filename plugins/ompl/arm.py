@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from tampkit_plugins.ompl.collision import CollisionChecker
-from tampkit_plugins.ompl.ik import solve_ik
+from tampkit_plugins.ompl.ik import IkSolver
 from tampkit_plugins.ompl.kinematics import ArmKinematics
 from tampkit_plugins.ompl.planning import densify
 from tampkit_plugins.ompl.robot_model import FloatArray, RobotModel
@@ -17,6 +17,9 @@ from tampkit.robot import ArmSpec
 
 MAX_STRAIGHT_JUMP = 0.3
 """The largest joint change (rad) between two steps of a straight move: more is a branch switch."""
+
+MAX_CHECKED = 8
+"""How many IK candidates per target, nearest the reference first, are checked for collisions."""
 
 
 @dataclass(frozen=True)
@@ -37,6 +40,8 @@ class Arm:
         self.home = np.array(spec.home, dtype=float)
         opened = {j: spec.gripper_open for j in spec.gripper_joints}
         self.open = ArmKinematics(model, spec.joints, spec.tool_link, base, {**fixed, **opened})
+        self.solver = IkSolver(self.open)  # the fingers do not move the tool (check_robot_spec)
+        self._holding: dict[float, ArmKinematics] = {}
 
     @property
     def name(self) -> str:
@@ -47,42 +52,37 @@ class Arm:
         """The arm's kinematics with the fingers closed on an object ``width`` from the centre line."""
         low, high = sorted((self.spec.gripper_open, self.spec.gripper_closed))
         value = float(np.clip(width, low, high))
-        return self.open.with_values({j: value for j in self.spec.gripper_joints})
+        if value not in self._holding:
+            self._holding[value] = self.open.with_values({j: value for j in self.spec.gripper_joints})
+        return self._holding[value]
 
     def shoulder(self) -> FloatArray:
         """The world position of the arm's first moving link at home."""
         return self.open.forward(self.home)[0, 0, :3, 3]
 
-    def ik(
-        self,
-        kinematics: ArmKinematics,
-        checker: CollisionChecker,
-        targets: FloatArray,
-        reference: FloatArray,
-        seeds: FloatArray,
-    ) -> IkOutcome:
-        """Collision-free IK solutions for each tool target (T, 4, 4), from ``seeds`` (S, n)."""
-        count, per = len(targets), len(seeds)
-        q, converged = solve_ik(kinematics, np.repeat(targets, per, axis=0), np.tile(seeds, (count, 1)))
-        valid = converged & checker.valid(q)
-        solutions, reached, collisions = [], [], []
-        for t in range(count):
-            block = slice(t * per, (t + 1) * per)
-            candidates = q[block][valid[block]]
-            order = np.argsort(np.linalg.norm(candidates - reference, axis=1))
+    def ik(self, checker: CollisionChecker, targets: FloatArray, reference: FloatArray, seeds: FloatArray) -> IkOutcome:
+        """Collision-free IK solutions for each tool target (T, 4, 4) (``seeds`` (S, n) for a
+        numeric solver), at most :data:`MAX_CHECKED` of the nearest per target checked."""
+        q, reached = self.solver.candidates(targets, reference, seeds)
+        distance = np.where(reached, np.linalg.norm(q - reference, axis=2), np.inf)
+        order = np.argsort(distance, axis=1, kind="stable")[:, :MAX_CHECKED]
+        chosen = np.take_along_axis(q, order[..., None], axis=1)
+        usable = np.take_along_axis(reached, order, axis=1)
+        valid = usable.copy()
+        valid[usable] = checker.valid(chosen[usable])
+        solutions, collisions = [], []
+        for t in range(len(targets)):
             distinct: list[FloatArray] = []
-            for solution in candidates[order]:
+            for solution in chosen[t][valid[t]]:
                 if all(np.linalg.norm(solution - other) > 1e-2 for other in distinct):
                     distinct.append(solution)
             solutions.append(distinct)
-            reached.append(bool(converged[block].any()))
-            blocked = q[block][converged[block] & ~valid[block]]
+            blocked = chosen[t][usable[t] & ~valid[t]]
             collisions.append(checker.collisions(blocked[0]) if len(blocked) and not distinct else [])
-        return IkOutcome(solutions, reached, collisions)
+        return IkOutcome(solutions, [bool(r) for r in reached.any(axis=1)], collisions)
 
     def straight(
         self,
-        kinematics: ArmKinematics,
         checker: CollisionChecker,
         start: FloatArray,
         offset: FloatArray,
@@ -92,11 +92,11 @@ class Arm:
         """Joint configurations (steps + 1, n) moving the tool in a straight line by
         ``offset`` (world, metres) from ``start`` at fixed orientation, or ``None``
         when that line leaves the reach, switches branch or collides."""
-        tool = kinematics.tool(start)[0]
+        tool = self.open.tool(start)[0]
         targets = np.repeat(tool[None], steps, axis=0)
         targets[:, :3, 3] += np.linspace(1.0 / steps, 1.0, steps)[:, None] * offset
-        q, converged = solve_ik(kinematics, targets, np.repeat(start[None], steps, axis=0))
-        if not converged.all():
+        q = self.solver.along(targets, start)
+        if q is None:
             return None
         path = np.vstack([start[None], q])
         if np.max(np.abs(np.diff(path, axis=0))) > MAX_STRAIGHT_JUMP:

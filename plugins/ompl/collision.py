@@ -1,14 +1,18 @@
 """Collision checking of one arm against itself, the scene and the object in its hand.
 
-Two phases: a numpy broad phase tests, for a whole batch of configurations
-at once, each robot shape's bounding sphere against every obstacle's
-oriented box and against the other shapes' spheres; python-fcl then decides
-only the pairs the broad phase could not rule out, updating only the
-transform of the shape it is about to test.
+Three phases, each for a whole batch of configurations at once: a numpy
+broad phase tests each robot shape's bounding sphere against every
+obstacle's oriented box and against the other shapes' spheres; a separating
+axis test of oriented boxes (exact for boxes, enclosing for cylinders,
+spheres and meshes) rules out most of what remains; python-fcl then decides
+only the pairs left, updating only the transform of the shape it is about to
+test. The robot's shapes and the pairs to check are built once per
+:class:`ArmKinematics` and shared by every checker of that arm.
 """
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
@@ -119,6 +123,124 @@ class HeldObject:
     touching_links: frozenset[str]
 
 
+def _bounds(kind: str, dims: Sequence[float], shape: CollisionShape | None = None) -> tuple[FloatArray, FloatArray]:
+    """The centre (in the shape's frame) and half extents of a box enclosing the shape."""
+    if kind == "box":
+        return np.zeros(3), 0.5 * np.asarray(dims, dtype=float)
+    if kind == "cylinder":
+        return np.zeros(3), np.array([dims[0], dims[0], 0.5 * dims[1]])
+    if kind == "sphere":
+        return np.zeros(3), np.full(3, float(dims[0]))
+    assert shape is not None and shape.vertices is not None
+    low, high = shape.vertices.min(axis=0), shape.vertices.max(axis=0)
+    return 0.5 * (low + high), 0.5 * (high - low)
+
+
+def _boxes_overlap(
+    rotation_a: FloatArray,
+    centre_a: FloatArray,
+    half_a: FloatArray,
+    rotation_b: FloatArray,
+    centre_b: FloatArray,
+    half_b: FloatArray,
+) -> np.ndarray:
+    """Whether each pair (K) of oriented boxes overlaps: no separating axis among the
+    15 of two boxes (rotations (K, 3, 3), centres and half extents (K, 3))."""
+    r = np.swapaxes(rotation_a, 1, 2) @ rotation_b
+    t = np.einsum("kji,kj->ki", rotation_a, centre_b - centre_a)
+    absolute = np.abs(r) + 1e-9
+    apart = np.any(np.abs(t) > half_a + np.einsum("kij,kj->ki", absolute, half_b), axis=1)
+    apart |= np.any(np.abs(np.einsum("ki,kij->kj", t, r)) > np.einsum("ki,kij->kj", half_a, absolute) + half_b, axis=1)
+    i1, i2 = [1, 2, 0], [2, 0, 1]
+    lever = np.abs(t[:, i2, None] * r[:, i1, :] - t[:, i1, None] * r[:, i2, :])
+    reach = (
+        half_a[:, i1, None] * absolute[:, i2, :]
+        + half_a[:, i2, None] * absolute[:, i1, :]
+        + half_b[:, None, i1] * absolute[:, :, i2]
+        + half_b[:, None, i2] * absolute[:, :, i1]
+    )
+    apart |= np.any(lever > reach, axis=(1, 2))
+    return ~apart
+
+
+@dataclass
+class _Solids:
+    """Collision shapes with enclosing spheres and boxes: the link frame each moves with
+    (an index into the moving links), the shape's frame in it, and the box's centre in
+    the shape's frame."""
+
+    names: list[str]
+    links: np.ndarray
+    local: FloatArray  # (S, 4, 4)
+    box_centre: FloatArray  # (S, 3)
+    half: FloatArray  # (S, 3)
+    radius: FloatArray  # (S,)
+    objects: list[fcl.CollisionObject]
+
+    @staticmethod
+    def of(entries: list[tuple[str, int, FloatArray, str, tuple[float, ...], CollisionShape | None]]) -> _Solids:
+        """Solids from (name, link index, transform, kind, dims, mesh shape or None) entries."""
+        bounds = [_bounds(kind, dims, shape) for _n, _l, _t, kind, dims, shape in entries]
+        centre = np.array([c for c, _h in bounds]).reshape(-1, 3)
+        half = np.array([h for _c, h in bounds]).reshape(-1, 3)
+        return _Solids(
+            names=[e[0] for e in entries],
+            links=np.array([e[1] for e in entries], dtype=int),
+            local=np.array([e[2] for e in entries]).reshape(-1, 4, 4),
+            box_centre=centre,
+            half=half,
+            radius=np.linalg.norm(half, axis=1),
+            objects=[_fcl_object(kind, dims, transform, shape) for _n, _l, transform, kind, dims, shape in entries],
+        )
+
+
+class _ArmSolids:
+    """The shapes of one arm's kinematics that a checker needs, whatever the scene: the
+    moving shapes, the static ones (world frames) and the pairs of them to check."""
+
+    def __init__(self, kinematics: ArmKinematics) -> None:
+        model = kinematics.model
+        self.moving = _Solids.of(
+            [
+                (link, index, shape.origin, shape.kind, shape.dims, shape)
+                for index, link in enumerate(kinematics.moving_links)
+                for shape in model.shapes.get(link, ())
+            ]
+        )
+        self.static = _Solids.of(
+            [
+                (link, -1, transform @ shape.origin, shape.kind, shape.dims, shape)
+                for link, transform in kinematics.static_links.items()
+                for shape in model.shapes.get(link, ())
+            ]
+        )
+        world = self.static.local
+        self.static_centre = np.einsum("kij,kj->ki", world[:, :3, :3], self.static.box_centre) + world[:, :3, 3]
+        excluded = adjacent_pairs(model)
+        names = self.moving.names
+        self.pairs = [
+            (i, j)
+            for i in range(len(names))
+            for j in range(i + 1, len(names))
+            if names[i] != names[j] and frozenset((names[i], names[j])) not in excluded
+        ]
+        self.static_pairs = [
+            (i, k)
+            for i, name in enumerate(names)
+            for k, link in enumerate(self.static.names)
+            if frozenset((name, link)) not in excluded
+        ]
+
+
+_ARM_SOLIDS: weakref.WeakKeyDictionary[ArmKinematics, _ArmSolids] = weakref.WeakKeyDictionary()
+
+
+def _arm_solids(kinematics: ArmKinematics) -> _ArmSolids:
+    if kinematics not in _ARM_SOLIDS:
+        _ARM_SOLIDS[kinematics] = _ArmSolids(kinematics)
+    return _ARM_SOLIDS[kinematics]
+
+
 class CollisionChecker:
     """Validity of arm configurations: joint limits, self-collision, the
     scene's ``obstacles`` and, if given, the ``held`` object (checked against
@@ -132,180 +254,166 @@ class CollisionChecker:
         *,
         held: HeldObject | None = None,
         held_ignores: Iterable[str] = (),
-        ignored_self_pairs: Iterable[frozenset[str]] = (),
     ) -> None:
         self.kinematics = kinematics
         self.obstacles = tuple(obstacles)
         self._held = held
         self._held_ignores = tuple(held_ignores)
-        self._ignored_self_pairs = tuple(ignored_self_pairs)
-        model = kinematics.model
-        moving = kinematics.moving_links
-        self._shapes: list[tuple[str, int, FloatArray, float, fcl.CollisionObject]] = []
-        for index, link in enumerate(moving):
-            for shape in model.shapes.get(link, ()):
-                obj = _fcl_object(shape.kind, shape.dims, np.eye(4), shape)
-                self._shapes.append((link, index, shape.origin, shape.bounding_radius, obj))
+        arm = _arm_solids(kinematics)
+        self._static = arm.static
+        self._static_centre = arm.static_centre
+        pairs, static_pairs = list(arm.pairs), list(arm.static_pairs)
+        shapes = arm.moving
         if held is not None:
-            obj = _fcl_object(held.kind, held.dims, np.eye(4))
-            radius = (
-                float(np.hypot(held.dims[0], 0.5 * held.dims[1]))
-                if held.kind == "cylinder"
-                else 0.5 * float(np.linalg.norm(held.dims))
+            attached = _Solids.of(
+                [(f"held:{held.name}", kinematics.tool_index, held.in_tool, held.kind, held.dims, None)]
             )
-            self._shapes.append((f"held:{held.name}", kinematics.tool_index, held.in_tool, radius, obj))
-        self._shape_link = np.array([s[1] for s in self._shapes], dtype=int)
-        self._shape_local = np.array([s[2] for s in self._shapes]).reshape(-1, 4, 4)
-        self._radius = np.array([s[3] for s in self._shapes])
+            shapes = _Solids(
+                *(
+                    getattr(shapes, f) + getattr(attached, f)
+                    if f in ("names", "objects")
+                    else np.concatenate([getattr(shapes, f), getattr(attached, f)])
+                    for f in ("names", "links", "local", "box_centre", "half", "radius", "objects")
+                )
+            )
+            last = len(shapes.names) - 1
+            pairs += [(i, last) for i, name in enumerate(shapes.names[:-1]) if name not in held.touching_links]
+            static_pairs += [(last, k) for k in range(len(self._static.names))]
+        self._shapes = shapes
+        self._pairs = np.array(pairs, dtype=int).reshape(-1, 2)
+        self._static_pairs = np.array(static_pairs, dtype=int).reshape(-1, 2)
         self._obstacle_objects = [_fcl_object(o.kind, o.dims, o.centre) for o in self.obstacles]
         self._box_centre = np.array([o.centre[:3, 3] for o in self.obstacles]).reshape(-1, 3)
         self._box_rotation = np.array([o.centre[:3, :3] for o in self.obstacles]).reshape(-1, 3, 3)
         self._box_half = np.array([o.half_extents for o in self.obstacles]).reshape(-1, 3)
-        ignored_obstacles = set(held_ignores)
-        self._world_mask = np.ones((len(self._shapes), len(self.obstacles)), dtype=bool)
+        self._world_mask = np.ones((len(shapes.names), len(self.obstacles)), dtype=bool)
         if held is not None:
-            for m, obstacle in enumerate(self.obstacles):
-                if obstacle.name in ignored_obstacles:
-                    self._world_mask[-1, m] = False
-        self._build_self_pairs(model, held, set(ignored_self_pairs))
+            ignored = set(held_ignores)
+            self._world_mask[-1] = [o.name not in ignored for o in self.obstacles]
 
     def with_obstacles(self, obstacles: Iterable[Obstacle]) -> CollisionChecker:
         """The same arm, held object and exclusions among other obstacles."""
-        return CollisionChecker(
-            self.kinematics,
-            obstacles,
-            held=self._held,
-            held_ignores=self._held_ignores,
-            ignored_self_pairs=self._ignored_self_pairs,
-        )
+        return CollisionChecker(self.kinematics, obstacles, held=self._held, held_ignores=self._held_ignores)
 
-    def _build_self_pairs(self, model: RobotModel, held: HeldObject | None, ignored: set[frozenset[str]]) -> None:
-        excluded = adjacent_pairs(model) | ignored
-        names = [s[0] for s in self._shapes]
-        pairs = []
-        for i in range(len(names)):
-            for j in range(i + 1, len(names)):
-                a, b = names[i], names[j]
-                if a == b or frozenset((a, b)) in excluded:
-                    continue
-                if held is not None and b == f"held:{held.name}" and a in held.touching_links:
-                    continue
-                pairs.append((i, j))
-        self._moving_pairs = np.array(pairs, dtype=int).reshape(-1, 2)
-        static = []
-        for link, transform in self.kinematics.static_links.items():
-            for shape in model.shapes.get(link, ()):
-                world = transform @ shape.origin
-                static.append((link, world, shape.bounding_radius, _fcl_object(shape.kind, shape.dims, world, shape)))
-        self._static = static
-        self._static_pairs = np.array(
-            [
-                (i, k)
-                for i, name in enumerate(names)
-                for k, (link, *_rest) in enumerate(static)
-                if frozenset((name, link)) not in excluded
-            ],
-            dtype=int,
-        ).reshape(-1, 2)
-        self._static_centre = np.array([s[1][:3, 3] for s in static]).reshape(-1, 3)
-        self._static_radius = np.array([s[2] for s in static])
-
-    @property
-    def shape_names(self) -> tuple[str, ...]:
-        """The link (or ``held:<object>``) of each robot shape, in checking order."""
-        return tuple(s[0] for s in self._shapes)
-
-    def _shape_transforms(self, q: FloatArray) -> FloatArray:
+    def _shape_transforms(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Each shape's world transform (N, S, 4, 4) and its box's centre (N, S, 3)."""
         frames = self.kinematics.forward(q)
-        return frames[:, self._shape_link] @ self._shape_local
+        transforms = frames[:, self._shapes.links] @ self._shapes.local
+        centres = np.einsum("nsij,sj->nsi", transforms[:, :, :3, :3], self._shapes.box_centre) + transforms[:, :, :3, 3]
+        return transforms, centres
 
-    def _candidates(self, transforms: FloatArray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Broad-phase hits: (state, shape, obstacle), (state, pair) and (state, static pair) index arrays."""
-        centres = transforms[:, :, :3, 3]
-        radius = self._radius
-        if len(self.obstacles):
-            offset = centres[:, :, None, :] - self._box_centre[None, None]
-            local = np.einsum("mji,nsmj->nsmi", self._box_rotation, offset)
-            outside = np.maximum(np.abs(local) - self._box_half, 0.0)
-            world_hits = (np.einsum("nsmi,nsmi->nsm", outside, outside) < radius[None, :, None] ** 2) & self._world_mask
-        else:
-            world_hits = np.zeros((centres.shape[0], centres.shape[1], 0), dtype=bool)
-        a, b = self._moving_pairs[:, 0], self._moving_pairs[:, 1]
-        gap = np.linalg.norm(centres[:, a] - centres[:, b], axis=2)
-        self_hits = gap < radius[a] + radius[b]
-        s, k = self._static_pairs[:, 0], self._static_pairs[:, 1]
-        static_gap = np.linalg.norm(centres[:, s] - self._static_centre[k], axis=2)
-        static_hits = static_gap < radius[s] + self._static_radius[k]
-        return world_hits, self_hits, static_hits
+    def _suspects(
+        self, transforms: FloatArray, centres: FloatArray, candidates: np.ndarray
+    ) -> list[tuple[np.ndarray, ...]]:
+        """The pairs that the spheres and the boxes cannot rule out, for the ``candidates``
+        states: (state, shape, obstacle), (state, pair) and (state, static pair) indices."""
+        shapes, static = self._shapes, self._static
+        rotations = transforms[:, :, :3, :3]
+        centres_c, radius = centres[candidates], shapes.radius
+        offset = centres_c[:, :, None, :] - self._box_centre[None, None]
+        local = np.einsum("mji,nsmj->nsmi", self._box_rotation, offset)
+        outside = np.maximum(np.abs(local) - self._box_half, 0.0)
+        near = (np.einsum("nsmi,nsmi->nsm", outside, outside) < radius[None, :, None] ** 2) & self._world_mask
+        n, s, m = np.nonzero(near)
+        n = candidates[n]
+        keep = _boxes_overlap(
+            rotations[n, s],
+            centres[n, s],
+            shapes.half[s],
+            self._box_rotation[m],
+            self._box_centre[m],
+            self._box_half[m],
+        )
+        world = (n[keep], s[keep], m[keep])
+        a, b = self._pairs[:, 0], self._pairs[:, 1]
+        gap = np.sum((centres_c[:, a] - centres_c[:, b]) ** 2, axis=2)
+        n, p = np.nonzero(gap < (radius[a] + radius[b]) ** 2)
+        n, i, j = candidates[n], a[p], b[p]
+        keep = _boxes_overlap(
+            rotations[n, i], centres[n, i], shapes.half[i], rotations[n, j], centres[n, j], shapes.half[j]
+        )
+        pairs = (n[keep], p[keep])
+        a, k = self._static_pairs[:, 0], self._static_pairs[:, 1]
+        gap = np.sum((centres_c[:, a] - self._static_centre[k]) ** 2, axis=2)
+        n, p = np.nonzero(gap < (radius[a] + static.radius[k]) ** 2)
+        n, i, k = candidates[n], a[p], k[p]
+        keep = _boxes_overlap(
+            rotations[n, i],
+            centres[n, i],
+            shapes.half[i],
+            static.local[k, :3, :3],
+            self._static_centre[k],
+            static.half[k],
+        )
+        return [world, pairs, (n[keep], p[keep])]
 
-    def _place(self, shape: int, transform: FloatArray) -> fcl.CollisionObject:
-        obj = self._shapes[shape][4]
+    def _placed(self, shape: int, transform: FloatArray) -> fcl.CollisionObject:
+        obj = self._shapes.objects[shape]
         obj.setRotation(transform[:3, :3])
         obj.setTranslation(transform[:3, 3])
         return obj
 
-    def _collides(self, a: fcl.CollisionObject, b: fcl.CollisionObject) -> bool:
-        return bool(fcl.collide(a, b, fcl.CollisionRequest(), fcl.CollisionResult()))
-
-    def _state_collisions(
-        self, transforms: FloatArray, world: np.ndarray, pairs: np.ndarray, static: np.ndarray, first_only: bool
-    ) -> list[tuple[str, str]]:
+    def _contacts(
+        self, transforms: FloatArray, suspects: list[tuple[np.ndarray, ...]], ok: np.ndarray | None
+    ) -> list[tuple[int, str, str]]:
+        """The suspects that python-fcl finds in contact, as (state, shape, other); with ``ok``,
+        only the first per state, clearing its entry."""
         found = []
-        for s, m in zip(*np.nonzero(world), strict=True):
-            if self._collides(self._place(s, transforms[s]), self._obstacle_objects[m]):
-                found.append((self._shapes[s][0], self.obstacles[m].name))
-                if first_only:
-                    return found
-        for p in np.nonzero(pairs)[0]:
-            i, j = self._moving_pairs[p]
-            if self._collides(self._place(i, transforms[i]), self._place(j, transforms[j])):
-                found.append((self._shapes[i][0], self._shapes[j][0]))
-                if first_only:
-                    return found
-        for p in np.nonzero(static)[0]:
-            i, k = self._static_pairs[p]
-            if self._collides(self._place(i, transforms[i]), self._static[k][3]):
-                found.append((self._shapes[i][0], self._static[k][0]))
-                if first_only:
-                    return found
+        names, static_names = self._shapes.names, self._static.names
+        checks = [
+            (n, s, self._obstacle_objects[m], self.obstacles[m].name) for n, s, m in zip(*suspects[0], strict=True)
+        ]
+        checks += [
+            (n, i, (j, None), names[j]) for n, (i, j) in zip(suspects[1][0], self._pairs[suspects[1][1]], strict=True)
+        ]
+        checks += [
+            (n, i, self._static.objects[k], static_names[k])
+            for n, (i, k) in zip(suspects[2][0], self._static_pairs[suspects[2][1]], strict=True)
+        ]
+        for n, i, other, other_name in checks:
+            if ok is not None and not ok[n]:
+                continue
+            if isinstance(other, tuple):
+                other = self._placed(other[0], transforms[n, other[0]])
+            if fcl.collide(self._placed(i, transforms[n, i]), other, _REQUEST, fcl.CollisionResult()):
+                found.append((int(n), names[i], other_name))
+                if ok is not None:
+                    ok[n] = False
         return found
 
     def valid(self, q: FloatArray) -> np.ndarray:
         """Whether each configuration of the batch (N, n) is within limits and collision-free."""
         q = np.atleast_2d(np.asarray(q, dtype=float))
         ok = self.kinematics.within_limits(q)
-        transforms = self._shape_transforms(q)
-        world, pairs, static = self._candidates(transforms)
-        suspects = ok & (world.any(axis=(1, 2)) | pairs.any(axis=1) | static.any(axis=1))
-        for n in np.nonzero(suspects)[0]:
-            if self._state_collisions(transforms[n], world[n], pairs[n], static[n], first_only=True):
-                ok[n] = False
+        transforms, centres = self._shape_transforms(q)
+        self._contacts(transforms, self._suspects(transforms, centres, np.nonzero(ok)[0]), ok)
         return ok
-
-    def first_invalid(self, q: FloatArray) -> int:
-        """The index of the first invalid configuration of the sequence, or -1."""
-        invalid = np.nonzero(~self.valid(q))[0]
-        return int(invalid[0]) if len(invalid) else -1
 
     def collisions(self, q: FloatArray) -> list[tuple[str, str]]:
         """Every colliding pair (robot shape, obstacle or link) of one configuration."""
-        q = np.atleast_2d(np.asarray(q, dtype=float))
-        transforms = self._shape_transforms(q)
-        world, pairs, static = self._candidates(transforms)
-        return self._state_collisions(transforms[0], world[0], pairs[0], static[0], first_only=False)
+        transforms, centres = self._shape_transforms(np.atleast_2d(np.asarray(q, dtype=float)))
+        return [
+            (a, b)
+            for _n, a, b in self._contacts(
+                transforms, self._suspects(transforms, centres, np.zeros(1, dtype=int)), None
+            )
+        ]
 
     def static_collisions(self) -> list[tuple[str, str]]:
         """Robot links that no arm joint moves (the base, say) which collide with an obstacle."""
         return [
             (link, obstacle.name)
-            for link, _world, _radius, obj in self._static
+            for link, obj in zip(self._static.names, self._static.objects, strict=True)
             for obstacle, other in zip(self.obstacles, self._obstacle_objects, strict=True)
-            if self._collides(obj, other)
+            if fcl.collide(obj, other, _REQUEST, fcl.CollisionResult())
         ]
 
     def motion_valid(self, start: FloatArray, end: FloatArray, resolution: float) -> bool:
         """Whether the straight joint-space segment is valid at every ``resolution`` (radians)."""
         return bool(np.all(self.valid(interpolate(start, end, resolution))))
+
+
+_REQUEST = fcl.CollisionRequest()
 
 
 def interpolate(start: FloatArray, end: FloatArray, resolution: float) -> FloatArray:

@@ -1,13 +1,24 @@
-"""Inverse kinematics of one arm: damped least squares, many targets and seeds at once."""
+"""Inverse kinematics of one arm: closed form where the arm has one, else damped least squares.
+
+:class:`IkSolver` gives every candidate configuration for a batch of tool
+targets (no collision checking): the closed-form solutions of
+:mod:`~tampkit_plugins.ompl.analytic_ik`, each joint turned by whole turns to
+the value nearest a reference within its limits, or, for an arm without a
+closed form, the numeric :func:`solve_ik` from a set of seeds.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+from tampkit_plugins.ompl.analytic_ik import analytic_solver
 from tampkit_plugins.ompl.kinematics import ArmKinematics
 from tampkit_plugins.ompl.robot_model import FloatArray
 from tampkit_plugins.ompl.transforms import rotation_error
+
+REDUNDANT_SPREAD = (0.0, 0.35, -0.35, 0.8, -0.8, 1.4, -1.4)
+"""Offsets (rad) from the reference of the third joint's values tried on a 7-DOF arm (besides the seeds')."""
 
 
 @dataclass(frozen=True)
@@ -26,7 +37,7 @@ def solve_ik(
     kinematics: ArmKinematics, targets: FloatArray, seeds: FloatArray, settings: IkSettings = IkSettings()
 ) -> tuple[FloatArray, np.ndarray]:
     """Configurations (N, n) reaching the tool ``targets`` (N, 4, 4) from ``seeds`` (N, n)
-    within the joint limits, and whether each converged."""
+    within the joint limits, and whether each converged (damped least squares)."""
     q = kinematics.clip(np.array(seeds, dtype=float))
     targets = np.asarray(targets, dtype=float)
     n = q.shape[0]
@@ -55,3 +66,75 @@ def solve_ik(
         step *= np.minimum(1.0, settings.max_step / np.maximum(largest, 1e-12))
         q[active] = kinematics.clip(q[active] + step)
     return q, converged
+
+
+def nearest_turns(
+    q: FloatArray, reference: FloatArray, lower: FloatArray, upper: FloatArray
+) -> tuple[FloatArray, np.ndarray]:
+    """``q`` (..., n) with each joint moved by whole turns to the value within ``[lower, upper]``
+    nearest ``reference`` (broadcast against ``q``), and whether every joint has one."""
+    turns = 2.0 * np.pi * np.arange(-2, 3)
+    shifted = q[..., None] + turns
+    inside = (shifted >= lower[:, None] - 1e-9) & (shifted <= upper[:, None] + 1e-9)
+    distance = np.where(inside, np.abs(shifted - np.asarray(reference)[..., None]), np.inf)
+    best = np.argmin(distance, axis=-1)
+    chosen = np.take_along_axis(shifted, best[..., None], axis=-1)[..., 0]
+    return chosen, np.all(np.any(inside, axis=-1), axis=-1)
+
+
+class IkSolver:
+    """Candidate configurations of one arm for tool targets (see the module docstring)."""
+
+    def __init__(self, kinematics: ArmKinematics) -> None:
+        self.kinematics = kinematics
+        self.analytic = analytic_solver(kinematics)
+
+    def candidates(
+        self, targets: FloatArray, reference: FloatArray, seeds: FloatArray
+    ) -> tuple[FloatArray, np.ndarray]:
+        """Configurations (T, K, n) for the targets (T, 4, 4), and which reach their target
+        within the limits. A closed form gives every solution (on a 7-DOF arm, for the
+        third joint at the seeds' values and at :data:`REDUNDANT_SPREAD` about the
+        reference's); the numeric solver starts from every seed (S, n)."""
+        kin = self.kinematics
+        count = len(targets)
+        if self.analytic is None:
+            per = len(seeds)
+            q, converged = solve_ik(kin, np.repeat(targets, per, axis=0), np.tile(seeds, (count, 1)))
+            return q.reshape(count, per, -1), converged.reshape(count, per)
+        if not self.analytic.redundant:
+            return self._closed_form(targets, reference, None)
+        thirds = np.unique(
+            np.clip([reference[2] + d for d in REDUNDANT_SPREAD] + list(seeds[:, 2]), kin.lower[2], kin.upper[2])
+        )
+        q, ok = self._closed_form(np.repeat(targets, len(thirds), axis=0), reference, np.tile(thirds, count))
+        return q.reshape(count, -1, q.shape[-1]), ok.reshape(count, -1)
+
+    def _closed_form(
+        self, targets: FloatArray, reference: FloatArray, thirds: FloatArray | None
+    ) -> tuple[FloatArray, np.ndarray]:
+        assert self.analytic is not None
+        q, reached = self.analytic.solve(targets, thirds)
+        q, inside = nearest_turns(q, reference, self.kinematics.lower, self.kinematics.upper)
+        return q, reached & inside
+
+    def along(self, targets: FloatArray, start: FloatArray) -> FloatArray | None:
+        """Configurations (T, n) for a sequence of nearby targets, each the solution nearest the
+        one before (``start`` before the first; a 7-DOF arm keeps its third joint), or ``None``
+        where a target is out of reach."""
+        if self.analytic is None:
+            q, converged = solve_ik(self.kinematics, targets, np.repeat(start[None], len(targets), axis=0))
+            return q if converged.all() else None
+        thirds = np.full(len(targets), start[2]) if self.analytic.redundant else None
+        solutions, reached = self.analytic.solve(targets, thirds)
+        # Whole turns nearest the start are those nearest each step unless a joint travels half
+        # a turn along the line, which is a jump that the caller refuses anyway.
+        options, inside = nearest_turns(solutions, start, self.kinematics.lower, self.kinematics.upper)
+        usable = reached & inside
+        path, previous = [], start
+        for step, ok in zip(options, usable, strict=True):
+            if not ok.any():
+                return None
+            previous = step[np.argmin(np.where(ok, np.sum((step - previous) ** 2, axis=1), np.inf))]
+            path.append(previous)
+        return np.array(path)

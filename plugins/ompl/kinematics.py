@@ -8,7 +8,6 @@ moves get one transform, computed once.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 
 import numpy as np
 from tampkit_plugins.ompl.robot_model import MOVABLE_JOINT_TYPES, FloatArray, JointInfo, RobotModel
@@ -28,21 +27,6 @@ def joint_motion(joint: JointInfo, value: float) -> FloatArray:
     elif joint.type == "prismatic":
         motion[:3, 3] = joint.axis * value
     return joint.origin @ motion
-
-
-@dataclass(frozen=True)
-class _MovingLink:
-    parent: int  # index among the moving links, or -1: a static parent
-    static_parent: FloatArray  # the parent's world transform when ``parent`` is -1
-    origin: FloatArray
-    variable: int  # index into q, or -1 for a constant local transform
-    scale: float  # mimic multiplier
-    offset: float
-    kind: str  # "revolute" or "prismatic"
-    k: FloatArray  # skew matrix of the axis
-    k2: FloatArray
-    axis: FloatArray
-    constant: FloatArray  # the local transform when ``variable`` is -1
 
 
 class ArmKinematics:
@@ -91,11 +75,17 @@ class ArmKinematics:
         return -1, 1.0, self._fixed.get(joint.name, 0.0)
 
     def _build(self) -> None:
+        """Split the tree into links with fixed world transforms (:attr:`static_links`) and
+        moving ones; a moving link's local transform is constant or driven by one joint of q
+        (possibly through a mimic multiplier and offset)."""
         model = self.model
         world: dict[str, FloatArray] = {model.root: self.base}
         moving: dict[str, int] = {}
-        self._links: list[_MovingLink] = []
-        names: list[str] = []
+        self._parents: list[int] = []  # index among the moving links, or -1: a static parent
+        self._static_parents: list[FloatArray] = []
+        self._slots: list[int] = []  # index among the driven links, or -1: a constant local transform
+        self._constants: list[FloatArray] = []
+        driven: list[tuple[int, float, float, JointInfo]] = []
         for link in model.links[1:]:
             joint = model.parent_joint[link]
             variable, scale, offset = self._value_of(joint)
@@ -103,52 +93,60 @@ class ArmKinematics:
             if not is_variable and joint.parent in world:
                 world[link] = world[joint.parent] @ joint_motion(joint, offset)
                 continue
-            k = _skew(joint.axis)
-            self._links.append(
-                _MovingLink(
-                    parent=moving.get(joint.parent, -1),
-                    static_parent=world.get(joint.parent, np.eye(4)),
-                    origin=joint.origin,
-                    variable=variable if is_variable else -1,
-                    scale=scale,
-                    offset=offset,
-                    kind="prismatic" if joint.type == "prismatic" else "revolute",
-                    k=k,
-                    k2=k @ k,
-                    axis=joint.axis,
-                    constant=joint_motion(joint, offset),
-                )
-            )
-            moving[link] = len(names)
-            names.append(link)
-        self.moving_links: tuple[str, ...] = tuple(names)
+            self._parents.append(moving.get(joint.parent, -1))
+            self._static_parents.append(world.get(joint.parent, np.eye(4)))
+            self._slots.append(len(driven) if is_variable else -1)
+            self._constants.append(joint_motion(joint, offset))
+            if is_variable:
+                driven.append((variable, scale, offset, joint))
+            moving[link] = len(moving)
+        self.moving_links: tuple[str, ...] = tuple(moving)
         self.static_links: dict[str, FloatArray] = world
         self._index = moving
         self.tool_index = moving[self.tool_link]
+        chain = {moving[j.child] for j in model.chain(self.tool_link) if j.child in moving}
+        self._tool_chain = sorted(chain)
+        self._driven_variable = np.array([d[0] for d in driven], dtype=int)
+        self._driven_scale = np.array([d[1] for d in driven])
+        self._driven_offset = np.array([d[2] for d in driven])
+        rotations = np.array([d[3].origin[:3, :3] for d in driven]).reshape(-1, 3, 3)
+        skews = np.array([_skew(d[3].axis) for d in driven]).reshape(-1, 3, 3)
+        revolute = np.array([d[3].type != "prismatic" for d in driven], dtype=bool)[:, None, None]
+        self._driven_rotation = rotations
+        # The local rotation is rotation (I + sin(v) K + (1 - cos(v)) K^2) for a revolute joint.
+        self._driven_sin = np.where(revolute, rotations @ skews, 0.0)
+        self._driven_cos = np.where(revolute, rotations @ skews @ skews, 0.0)
+        self._driven_translation = np.array([d[3].origin[:3, 3] for d in driven]).reshape(-1, 3)
+        slides = np.einsum("kij,kj->ki", rotations, np.array([d[3].axis for d in driven]).reshape(-1, 3))
+        self._driven_slide = np.where(revolute[:, :, 0], 0.0, slides)
         self._joint_links = [moving[model.joints[j].child] for j in self.joints]
         self._joint_axes = np.array([model.joints[j].axis for j in self.joints])
         self._prismatic = np.array([model.joints[j].type == "prismatic" for j in self.joints])
 
-    def forward(self, q: FloatArray) -> FloatArray:
-        """World transforms (N, M, 4, 4) of :attr:`moving_links` for configurations (N, n)."""
+    def _frames(self, q: FloatArray, links: Sequence[int]) -> FloatArray:
+        """World transforms (N, M, 4, 4) of the moving ``links`` (indices, parents first;
+        the other entries are left undefined)."""
         q = np.atleast_2d(np.asarray(q, dtype=float))
         n = q.shape[0]
-        out = np.empty((n, len(self._links), 4, 4))
-        for i, link in enumerate(self._links):
-            if link.variable < 0:
-                local = link.constant
-            else:
-                value = q[:, link.variable] * link.scale + link.offset
-                local = np.broadcast_to(np.eye(4), (n, 4, 4)).copy()
-                if link.kind == "revolute":
-                    s, c = np.sin(value)[:, None, None], np.cos(value)[:, None, None]
-                    local[:, :3, :3] += s * link.k + (1.0 - c) * link.k2
-                else:
-                    local[:, :3, 3] = value[:, None] * link.axis
-                local = link.origin @ local
-            parent = link.static_parent if link.parent < 0 else out[:, link.parent]
-            out[:, i] = parent @ local
+        values = q[:, self._driven_variable] * self._driven_scale + self._driven_offset
+        sine, cosine = np.sin(values)[..., None, None], 1.0 - np.cos(values)[..., None, None]
+        local = np.empty((n, len(self._driven_variable), 4, 4))
+        local[..., :3, :3] = self._driven_rotation + sine * self._driven_sin + cosine * self._driven_cos
+        local[..., :3, 3] = self._driven_translation + values[..., None] * self._driven_slide
+        local[..., 3, :] = (0.0, 0.0, 0.0, 1.0)
+        out = np.empty((n, len(self._parents), 4, 4))
+        for i in links:
+            parent, slot = self._parents[i], self._slots[i]
+            np.matmul(
+                self._static_parents[i] if parent < 0 else out[:, parent],
+                self._constants[i] if slot < 0 else local[:, slot],
+                out=out[:, i],
+            )
         return out
+
+    def forward(self, q: FloatArray) -> FloatArray:
+        """World transforms (N, M, 4, 4) of :attr:`moving_links` for configurations (N, n)."""
+        return self._frames(q, range(len(self._parents)))
 
     def link_transform(self, frames: FloatArray, link: str) -> FloatArray:
         """One link's world transforms (N, 4, 4) from :meth:`forward`'s output (or its fixed one)."""
@@ -158,13 +156,22 @@ class ArmKinematics:
 
     def tool(self, q: FloatArray) -> FloatArray:
         """The tool frame's world transforms (N, 4, 4)."""
-        return self.forward(q)[:, self.tool_index]
+        return self._frames(q, self._tool_chain)[:, self.tool_index]
+
+    @property
+    def prismatic(self) -> np.ndarray:
+        """Which of :attr:`joints` are prismatic."""
+        return self._prismatic
+
+    def joint_axes(self, frames: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Each joint's origin (N, n, 3) and unit axis (N, n, 3) in the world, from :meth:`forward`'s output."""
+        joint_frames = frames[:, self._joint_links]
+        return joint_frames[:, :, :3, 3], np.einsum("nkij,kj->nki", joint_frames[:, :, :3, :3], self._joint_axes)
 
     def jacobian(self, frames: FloatArray) -> FloatArray:
         """The tool's geometric Jacobian (N, 6, n), linear rows first, from :meth:`forward`'s output."""
-        joint_frames = frames[:, self._joint_links]
-        axes = np.einsum("nkij,kj->nki", joint_frames[:, :, :3, :3], self._joint_axes)
-        lever = frames[:, self.tool_index, None, :3, 3] - joint_frames[:, :, :3, 3]
+        points, axes = self.joint_axes(frames)
+        lever = frames[:, self.tool_index, None, :3, 3] - points
         linear = np.stack(
             [
                 axes[..., 1] * lever[..., 2] - axes[..., 2] * lever[..., 1],

@@ -10,7 +10,9 @@ class OmplParams:
     """How the ``ompl`` motion planner plans.
 
     ``planner`` names an OMPL geometric planner; ``time_limit`` bounds each
-    free motion and ``simplify_time`` its shortcutting (seconds). Edges are
+    free motion and ``simplify_time`` its shortcutting (seconds), which drops
+    the vertices a straight segment can skip and then tries ``shortcuts``
+    straight cuts between random points of the path. Edges are
     checked every ``resolution`` radians (joint-space distance). Grasps are
     tried from above at ``top_grasp_yaws`` (degrees about the object's axis,
     each of ``top_grasp_depths`` metres below its top, deepest first) and, when ``side_grasps``, from
@@ -37,6 +39,7 @@ class OmplParams:
     planner: str = "RRTConnect"
     time_limit: float = 1.0
     simplify_time: float = 0.02
+    shortcuts: int = 10
     resolution: float = 0.02
     planner_range: float = 0.0
     top_grasp_yaws: list[float] = field(default_factory=lambda: [0.0, 90.0, 45.0, 135.0])

@@ -85,7 +85,12 @@ class OmplMotionPlanner:
         _seed_ompl(context.seed)
         self.rng = np.random.default_rng(context.seed)
         self.paths = JointSpacePlanner(
-            self.arms[0].open.lower, self.arms[0].open.upper, self.params.planner, self.params.planner_range
+            self.arms[0].open.lower,
+            self.arms[0].open.upper,
+            self.params.planner,
+            self.params.planner_range,
+            self.rng,
+            self.params.shortcuts,
         )
 
     def _check_base(self) -> None:
@@ -198,7 +203,7 @@ class OmplMotionPlanner:
                 continue
             candidates = self._candidates(name, poses[name], arm)
             targets = np.array([object_matrix @ g.tool_in_object for g in candidates])
-            outcome = arm.ik(arm.open, checker, targets, start, self._seeds(arm, start))
+            outcome = arm.ik(checker, targets, start, self._seeds(arm, start))
             if not any(outcome.solutions):
                 blocked = sorted({b for pairs in outcome.collisions for _a, b in pairs})
                 problems.append(
@@ -234,7 +239,7 @@ class OmplMotionPlanner:
         params = self.params
         tool = arm.open.tool(q_grasp)[0]
         back = -tool[:3, 2] * params.approach_distance
-        retreat = arm.straight(arm.open, checker, q_grasp, back, params.straight_steps, params.resolution)
+        retreat = arm.straight(checker, q_grasp, back, params.straight_steps, params.resolution)
         if retreat is None:
             problems.append(
                 _failure(
@@ -334,13 +339,12 @@ class OmplMotionPlanner:
             checker, release_checker = self._grown_checker(checker, into), self._grown_checker(release_checker, into)
             placed = self._on_axis(placed, after, into)
         target = placed @ np.linalg.inv(held.object_in_tool)
-        kinematics = held.arm.holding(held.grasp.width)
-        outcome = arm.ik(kinematics, checker, target[None], reference, self._seeds(arm, reference))
+        outcome = arm.ik(checker, target[None], reference, self._seeds(arm, reference))
         where = f"step {index}: {held.name} cannot be placed with the grasp {held.grasp.describe()}"
         blocked: set[str] = {b for _a, b in outcome.collisions[0]}
         for q_place in outcome.solutions[0]:
             up = np.array([0.0, 0.0, params.lift_distance])
-            rise = arm.straight(kinematics, checker, q_place, up, params.straight_steps, params.resolution)
+            rise = arm.straight(checker, q_place, up, params.straight_steps, params.resolution)
             if rise is None:
                 continue
             opened = release_checker.collisions(q_place)
@@ -348,7 +352,7 @@ class OmplMotionPlanner:
                 blocked |= {b for _a, b in opened}
                 continue
             back = -arm.open.tool(q_place)[0, :3, 2] * params.approach_distance
-            if arm.straight(arm.open, release_checker, q_place, back, params.straight_steps, params.resolution) is None:
+            if arm.straight(release_checker, q_place, back, params.straight_steps, params.resolution) is None:
                 continue
             return _Placement(q_place, rise[::-1])
         reached = outcome.reached[0]
@@ -403,7 +407,7 @@ class OmplMotionPlanner:
         if isinstance(placed, Failure):
             raise StepFailure(placed)
         up = np.array([0.0, 0.0, params.lift_distance])
-        lift = arm.straight(checker.kinematics, checker, start, up, params.straight_steps, params.resolution)
+        lift = arm.straight(checker, start, up, params.straight_steps, params.resolution)
         if lift is None:
             message = f"step {index}: {held.name} cannot be lifted straight up"
             raise StepFailure(_failure("no_path", message, step=index, object=held.name, arm=arm.name))
@@ -425,7 +429,7 @@ class OmplMotionPlanner:
         if not checker.valid(start)[0]:
             raise StepFailure(self._start_in_collision(index, held.name, checker, start))
         back = -arm.open.tool(start)[0, :3, 2] * params.approach_distance
-        retreat = arm.straight(arm.open, checker, start, back, params.straight_steps, params.resolution)
+        retreat = arm.straight(checker, start, back, params.straight_steps, params.resolution)
         if retreat is None:
             message = f"step {index}: the hand cannot retreat from {held.name}"
             raise StepFailure(_failure("no_path", message, step=index, object=held.name, arm=arm.name))

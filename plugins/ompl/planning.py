@@ -1,8 +1,11 @@
 """Joint-space path planning with an OMPL geometric planner and the batched collision checker.
 
-OMPL checks edges through a :class:`ompl.base.MotionValidator` subclass that
-interpolates the whole edge at the configured resolution and checks all its
-states in one vectorised call.
+A free straight segment from start to goal is taken as it is; otherwise OMPL
+plans, checking edges through a :class:`ompl.base.MotionValidator` subclass
+that interpolates the whole edge at the configured resolution and checks all
+its states in one vectorised call. The path is then shortened here
+(:func:`shortcut`) rather than by OMPL's simplifier, whose time-bounded
+passes cost many times the solve and depend on the machine's speed.
 """
 
 from __future__ import annotations
@@ -56,11 +59,21 @@ def _values(state: object, dof: int) -> FloatArray:
 class JointSpacePlanner:
     """Plans between two configurations of one arm within its joint limits."""
 
-    def __init__(self, lower: FloatArray, upper: FloatArray, planner: str, planner_range: float) -> None:
+    def __init__(
+        self,
+        lower: FloatArray,
+        upper: FloatArray,
+        planner: str,
+        planner_range: float,
+        rng: np.random.Generator,
+        shortcuts: int,
+    ) -> None:
         check_planner_name(planner)
         self.lower, self.upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
         self.planner = planner
         self.planner_range = planner_range
+        self.rng = rng
+        self.shortcuts = shortcuts
 
     def plan(
         self,
@@ -73,7 +86,8 @@ class JointSpacePlanner:
         resolution: float,
     ) -> PathResult:
         """A path from ``start`` to ``goal``; both must be valid. A free straight
-        segment is returned as it is, without calling OMPL."""
+        segment is returned as it is, without calling OMPL; a planned path is
+        shortened for at most ``simplify_time`` seconds."""
         import time
 
         from ompl import base as ob
@@ -112,13 +126,65 @@ class JointSpacePlanner:
         status = setup.solve(time_limit)
         if not setup.haveExactSolutionPath():
             return PathResult(None, status.asString(), time.perf_counter() - started)
-        if simplify_time > 0:
-            setup.simplifySolution(simplify_time)
         solution = setup.getSolutionPath()
         path = np.array([_values(solution.getState(i), dof) for i in range(solution.getStateCount())])
         path[0], path[-1] = start, goal
         del validator
+        if simplify_time > 0:
+            path = shortcut(checker, path, resolution, self.rng, self.shortcuts, time.perf_counter() + simplify_time)
         return PathResult(path, status.asString(), time.perf_counter() - started)
+
+
+def _drop_vertices(checker: CollisionChecker, path: FloatArray, resolution: float) -> FloatArray:
+    """``path`` keeping, from each kept vertex, only the furthest vertex that a free straight
+    segment reaches (all the segments from one vertex checked in one batch)."""
+    kept, i = [0], 0
+    while i < len(path) - 1:
+        ends = np.arange(i + 2, len(path))
+        segments = [interpolate(path[i], path[j], resolution) for j in ends]
+        if segments:
+            valid = checker.valid(np.vstack(segments))
+            bounds = np.cumsum([0] + [len(segment) for segment in segments])
+            free = [bool(valid[a:b].all()) for a, b in itertools.pairwise(bounds)]
+            reachable = ends[free]
+            i = int(reachable[-1]) if len(reachable) else i + 1
+        else:
+            i += 1
+        kept.append(i)
+    return path[kept]
+
+
+def _point_at(path: FloatArray, cumulative: FloatArray, length: float) -> tuple[int, FloatArray]:
+    """The segment (index of its first vertex) and the point ``length`` along ``path``."""
+    segment = int(np.clip(np.searchsorted(cumulative, length, side="right") - 1, 0, len(path) - 2))
+    span = cumulative[segment + 1] - cumulative[segment]
+    fraction = 0.0 if span <= 0 else (length - cumulative[segment]) / span
+    return segment, path[segment] + fraction * (path[segment + 1] - path[segment])
+
+
+def shortcut(
+    checker: CollisionChecker,
+    path: FloatArray,
+    resolution: float,
+    rng: np.random.Generator,
+    attempts: int,
+    until: float,
+) -> FloatArray:
+    """``path`` shortened: vertices dropped where a free straight segment passes them, then up
+    to ``attempts`` straight shortcuts between two random points of the path, each kept where
+    it is free; no new attempt after the ``time.perf_counter()`` value ``until``."""
+    import time
+
+    path = _drop_vertices(checker, path, resolution)
+    for _ in range(attempts):
+        if len(path) < 3 or time.perf_counter() > until:
+            break
+        cumulative = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+        first, second = np.sort(rng.uniform(0.0, cumulative[-1], size=2))
+        (i, a), (j, b) = _point_at(path, cumulative, first), _point_at(path, cumulative, second)
+        if i != j and checker.motion_valid(a, b, resolution):
+            path = np.vstack([path[: i + 1], a, b, path[j + 1 :]])
+    return path
 
 
 def densify(path: FloatArray, resolution: float) -> FloatArray:

@@ -241,6 +241,9 @@ def check_robot_spec(model: RobotModel, spec: RobotSpec, config_name: str) -> No
         off_chain = [j for j in arm.joints if j not in chain]
         if off_chain:
             raise InputError(f"{where}: the joints {off_chain} do not move the tool link {arm.tool_link!r}")
+        moving_tool = [j for j in arm.gripper_joints if j in chain]
+        if moving_tool:
+            raise InputError(f"{where}: the gripper joints {moving_tool} move the tool link {arm.tool_link!r}")
         for joint, value in zip(arm.joints, arm.home, strict=True):
             info = joints[joint]
             if not info.lower - 1e-9 <= value <= info.upper + 1e-9:
