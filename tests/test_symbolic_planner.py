@@ -425,3 +425,29 @@ def test_plans_and_their_states_agree_with_unified_plannings_validator(tmp_path:
         swapped = [plan.actions[1], plan.actions[0], *plan.actions[2:]]
         assert planner.checked(task, [(a.name, a.args) for a in swapped])[0] is None
         assert validate(swapped).status is ValidationResultStatus.INVALID
+
+
+def test_planning_imports_no_unified_planning_engine(tmp_path: Path) -> None:
+    """unified-planning's engines cost a second to import; the worker's planners need none."""
+    script = f"""
+import sys
+from tampkit_plugins.fast_downward.params import FastDownwardParams
+from tampkit_plugins.fast_downward.planner import FastDownwardPlanner
+from tampkit.components import SymbolicPlanRequest, SymbolicProblem
+from tampkit.model import SymbolicState
+problem = SymbolicProblem({str(DOMAIN)!r}, {{"table": "table", "tray": "tray", "cup1": "cup"}},
+                          SymbolicState.of(["(handempty)", "(touching cup1 table)"]), {NO_CUP_ON_TABLE!r})
+planner = FastDownwardPlanner(FastDownwardParams())
+first = planner.plan(SymbolicPlanRequest(problem)).plan
+assert first is not None and planner.plan(SymbolicPlanRequest(problem, (first,))).failure.reason == "exhausted"
+assert "unified_planning.engines" not in sys.modules
+"""
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+
+
+def test_the_environment_without_engines_has_the_fields_of_unified_plannings() -> None:
+    from tampkit_plugins.fast_downward.domain import _Environment
+    from unified_planning.environment import Environment
+
+    assert set(vars(_Environment())) | {"_factory"} == set(vars(Environment()))

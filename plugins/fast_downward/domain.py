@@ -19,15 +19,18 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
+from typing import Any
 
+import unified_planning.environment as up_environment
 from pyparsing.exceptions import ParseBaseException
 from tampkit_plugins.fast_downward.compile import PREFIX, constrained
 from tampkit_plugins.fast_downward.evaluate import Action, Unsupported
 from tampkit_plugins.fast_downward.knowledge import Placements
-from unified_planning.environment import Environment, get_environment
+from unified_planning.environment import Environment
 from unified_planning.exceptions import UPException
 from unified_planning.io import PDDLReader, PDDLWriter
-from unified_planning.model import MinimizeActionCosts, Problem
+from unified_planning.model import ExpressionManager, FreeVarsOracle, MinimizeActionCosts, Problem, walkers
+from unified_planning.model.type_manager import TypeManager
 
 from tampkit.errors import InputError
 
@@ -36,13 +39,45 @@ PROBLEM_NAME = "tampkit"
 """The name of every written problem; its domain is ``tampkit-domain``."""
 
 
+class _Environment(Environment):
+    """unified-planning's environment with its engine factory made when first
+    used: ``Environment()`` imports ``unified_planning.engines``, which costs
+    over a second (ConfigSpace imports scipy.stats), and the planners use no
+    engine. The fields are those of ``Environment.__init__`` (unified-planning
+    1.3; a test compares them)."""
+
+    def __init__(self) -> None:
+        self._type_manager = TypeManager()
+        self._tc = walkers.TypeChecker(self)
+        self._expression_manager = ExpressionManager(self)
+        self._free_vars_oracle = FreeVarsOracle()
+        self._simplifier = walkers.Simplifier(self)
+        self._substituter = walkers.Substituter(self)
+        self._free_vars_extractor = walkers.FreeVarsExtractor()
+        self._names_extractor = walkers.NamesExtractor()
+        self._credits_stream = None
+        self._error_used_name = True
+
+    @property
+    def factory(self) -> Any:
+        """The engine factory, made now if it was not yet."""
+        if "_factory" not in self.__dict__:
+            from unified_planning.engines import Factory
+
+            self._factory = Factory(self)
+        return self._factory
+
+
 @cache
 def environment() -> Environment:
     """unified-planning's global environment (its PDDL reader creates some
-    variables there whatever environment it is given), set up for tampkit: no
-    credits banner, and object names may repeat type names (a scene's ``tray``
-    object is of type ``tray``)."""
-    env = get_environment()
+    variables there whatever environment it is given), set up for tampkit:
+    without engines unless something asks for them, no credits banner, and
+    object names may repeat type names (a scene's ``tray`` object is of type
+    ``tray``)."""
+    if up_environment.GLOBAL_ENVIRONMENT is None:
+        up_environment.GLOBAL_ENVIRONMENT = _Environment()
+    env = up_environment.get_environment()
     env.credits_stream = None
     env.error_used_name = False
     return env

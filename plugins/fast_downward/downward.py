@@ -183,9 +183,13 @@ class ForkServer:
 
     def _lost(self, message: str, timed_out: bool = False) -> ServerLost:
         """Stop the server (the next request starts a new one); the error to raise."""
+        self.stop()
+        return ServerLost(message, timed_out)
+
+    def stop(self) -> None:
+        """End the server process now."""
         self._finalizer()
         self._process = None
-        return ServerLost(message, timed_out)
 
 
 def _stop(process: subprocess.Popen[bytes]) -> None:
@@ -202,10 +206,15 @@ def _stop(process: subprocess.Popen[bytes]) -> None:
         process.stdout.close()
 
 
-@cache
+_servers: dict[Toolchain, ForkServer] = {}
+
+
 def server(toolchain: Toolchain) -> ForkServer:
     """This process's fork server for ``toolchain``."""
-    return ForkServer(toolchain)
+    found = _servers.get(toolchain)
+    if found is None:
+        found = _servers[toolchain] = ForkServer(toolchain)
+    return found
 
 
 class Workspace:
@@ -215,7 +224,7 @@ class Workspace:
     def __init__(self) -> None:
         self.path = Path(tempfile.mkdtemp(prefix="tampkit-fd-"))
         self._domains: dict[str, str] = {}
-        weakref.finalize(self, shutil.rmtree, self.path, ignore_errors=True)
+        self.remove = weakref.finalize(self, shutil.rmtree, self.path, ignore_errors=True)
 
     def prepare(self, domain: str, problem: str) -> tuple[str, str]:
         """Write ``problem`` (and ``domain``, unless it is already there) and
@@ -250,6 +259,15 @@ class Workspace:
 def workspace() -> Workspace:
     """This process's working directory for planner calls."""
     return Workspace()
+
+
+def close() -> None:
+    """End this process's fork servers and remove its working directory, as
+    happens at exit (for a process that exits without running finalizers)."""
+    for found in _servers.values():
+        found.stop()
+    _servers.clear()
+    workspace().remove()
 
 
 def solve(

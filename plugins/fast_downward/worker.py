@@ -7,7 +7,9 @@ makes a planner for a session (a run's planner in the main process), and
 each :class:`~tampkit_plugins.fast_downward.protocol.Plan` is answered by
 that session's planner. Sessions share what this process has read or
 started: the parsed domains, the written domain files and the fork servers.
-The worker ends when stdin closes, and its fork servers with it.
+The worker ends when stdin closes, and its fork servers with it; it removes
+its working directory and exits without the interpreter's teardown, for
+which the main process would wait at its own exit.
 """
 
 from __future__ import annotations
@@ -56,10 +58,10 @@ def _framed(reply: Reply) -> bytes:
 
 
 def serve() -> None:
-    """Answer messages until stdin closes."""
+    """Answer messages until stdin closes; then end the fork servers and remove the working directory."""
     replies = os.fdopen(os.dup(sys.stdout.fileno()), "wb")
     os.dup2(sys.stderr.fileno(), sys.stdout.fileno())
-    import tampkit_plugins.fast_downward.planning  # noqa: F401  (the planner libraries, before the first message)
+    from tampkit_plugins.fast_downward import downward, planning  # noqa: F401  (the libraries, before the first message)
 
     sessions: dict[int, Any] = {}
     while (received := read(sys.stdin.buffer)) is not None:
@@ -69,7 +71,9 @@ def serve() -> None:
             continue
         replies.write(_framed(_answer(seq, message, sessions)))
         replies.flush()
+    downward.close()
 
 
 if __name__ == "__main__":
     serve()
+    os._exit(0)  # the interpreter's teardown would keep the main process waiting at its exit for 0.2 s
