@@ -32,6 +32,9 @@ class IkOutcome:
     collisions: list[list[tuple[str, str]]] = field(default_factory=list)
 
 
+_ARMS: dict[tuple[object, ...], Arm] = {}  # the arms hold their model: an id is not reused while cached
+
+
 class Arm:
     """An arm of the robot standing at ``base``; the other joints are fixed at ``fixed``."""
 
@@ -55,6 +58,15 @@ class Arm:
         if value not in self._holding:
             self._holding[value] = self.open.with_values({j: value for j in self.spec.gripper_joints})
         return self._holding[value]
+
+    @staticmethod
+    def of(model: RobotModel, spec: ArmSpec, base: FloatArray, fixed: Mapping[str, float]) -> Arm:
+        """The arm, built once per process for each robot model, arm, base and fixed joints
+        (the kinematics, IK solver and collision shapes depend on nothing else)."""
+        key = (id(model), spec, np.asarray(base, dtype=float).tobytes(), tuple(sorted(fixed.items())))
+        if key not in _ARMS:
+            _ARMS[key] = Arm(model, spec, base, fixed)
+        return _ARMS[key]
 
     def shoulder(self) -> FloatArray:
         """The world position of the arm's first moving link at home."""

@@ -261,7 +261,6 @@ class CollisionChecker:
         self._held_ignores = tuple(held_ignores)
         arm = _arm_solids(kinematics)
         self._static = arm.static
-        self._static_centre = arm.static_centre
         pairs, static_pairs = list(arm.pairs), list(arm.static_pairs)
         shapes = arm.moving
         if held is not None:
@@ -280,16 +279,34 @@ class CollisionChecker:
             pairs += [(i, last) for i, name in enumerate(shapes.names[:-1]) if name not in held.touching_links]
             static_pairs += [(last, k) for k in range(len(self._static.names))]
         self._shapes = shapes
-        self._pairs = np.array(pairs, dtype=int).reshape(-1, 2)
-        self._static_pairs = np.array(static_pairs, dtype=int).reshape(-1, 2)
+        self._radius_squared = shapes.radius**2
+        pairs_array = np.array(pairs, dtype=int).reshape(-1, 2)
+        self._pair_first, self._pair_second = pairs_array[:, 0], pairs_array[:, 1]
+        self._pair_reach_squared = (shapes.radius[self._pair_first] + shapes.radius[self._pair_second]) ** 2
         self._obstacle_objects = [_fcl_object(o.kind, o.dims, o.centre) for o in self.obstacles]
-        self._box_centre = np.array([o.centre[:3, 3] for o in self.obstacles]).reshape(-1, 3)
-        self._box_rotation = np.array([o.centre[:3, :3] for o in self.obstacles]).reshape(-1, 3, 3)
-        self._box_half = np.array([o.half_extents for o in self.obstacles]).reshape(-1, 3)
-        self._world_mask = np.ones((len(shapes.names), len(self.obstacles)), dtype=bool)
+        # The fixed bodies: the obstacles, then the robot's static shapes.
+        static = self._static
+        self._fixed_objects = self._obstacle_objects + static.objects
+        self._fixed_names = [o.name for o in self.obstacles] + static.names
+        self._fixed_centre = np.concatenate(
+            [np.array([o.centre[:3, 3] for o in self.obstacles]).reshape(-1, 3), arm.static_centre]
+        )
+        self._fixed_rotation = np.concatenate(
+            [np.array([o.centre[:3, :3] for o in self.obstacles]).reshape(-1, 3, 3), static.local[:, :3, :3]]
+        )
+        self._fixed_half = np.concatenate(
+            [np.array([o.half_extents for o in self.obstacles]).reshape(-1, 3), static.half]
+        )
+        self._fixed_radius = np.linalg.norm(self._fixed_half, axis=1)
+        self._fixed_squared = np.sum(self._fixed_centre**2, axis=1)
+        count = len(self.obstacles)
+        self._fixed_mask = np.zeros((len(shapes.names), count + len(static.names)), dtype=bool)
+        self._fixed_mask[:, :count] = True
         if held is not None:
             ignored = set(held_ignores)
-            self._world_mask[-1] = [o.name not in ignored for o in self.obstacles]
+            self._fixed_mask[-1, :count] = [o.name not in ignored for o in self.obstacles]
+        for i, k in static_pairs:
+            self._fixed_mask[i, count + k] = True
 
     def with_obstacles(self, obstacles: Iterable[Obstacle]) -> CollisionChecker:
         """The same arm, held object and exclusions among other obstacles."""
@@ -304,48 +321,40 @@ class CollisionChecker:
 
     def _suspects(
         self, transforms: FloatArray, centres: FloatArray, candidates: np.ndarray
-    ) -> list[tuple[np.ndarray, ...]]:
-        """The pairs that the spheres and the boxes cannot rule out, for the ``candidates``
-        states: (state, shape, obstacle), (state, pair) and (state, static pair) indices."""
-        shapes, static = self._shapes, self._static
+    ) -> tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]]:
+        """The pairs that the spheres and the boxes cannot rule out among the ``candidates``
+        states: (state, shape, fixed body) and (state, shape, shape) indices."""
+        shapes = self._shapes
+        near = centres[candidates]
+        # Spheres against the fixed boxes' spheres, then against the boxes themselves.
+        squared = np.sum(near * near, axis=2)[..., None] - 2.0 * near @ self._fixed_centre.T + self._fixed_squared
+        reach = shapes.radius[:, None] + self._fixed_radius
+        fixed_state, fixed_shape, fixed = np.nonzero((squared < reach * reach) & self._fixed_mask)
+        offset = near[fixed_state, fixed_shape] - self._fixed_centre[fixed]
+        local = np.einsum("kji,kj->ki", self._fixed_rotation[fixed], offset)
+        outside = np.maximum(np.abs(local) - self._fixed_half[fixed], 0.0)
+        inside = np.sum(outside * outside, axis=1) < self._radius_squared[fixed_shape]
+        fixed_state, fixed_shape, fixed = fixed_state[inside], fixed_shape[inside], fixed[inside]
+        first, second = self._pair_first, self._pair_second
+        gap = np.sum((near[:, first] - near[:, second]) ** 2, axis=2)
+        pair_state, pair = np.nonzero(gap < self._pair_reach_squared)
+        fixed_state, pair_state = candidates[fixed_state], candidates[pair_state]
+        first, second = first[pair], second[pair]
+        state, shape = np.concatenate([fixed_state, pair_state]), np.concatenate([fixed_shape, first])
         rotations = transforms[:, :, :3, :3]
-        centres_c, radius = centres[candidates], shapes.radius
-        offset = centres_c[:, :, None, :] - self._box_centre[None, None]
-        local = np.einsum("mji,nsmj->nsmi", self._box_rotation, offset)
-        outside = np.maximum(np.abs(local) - self._box_half, 0.0)
-        near = (np.einsum("nsmi,nsmi->nsm", outside, outside) < radius[None, :, None] ** 2) & self._world_mask
-        n, s, m = np.nonzero(near)
-        n = candidates[n]
-        keep = _boxes_overlap(
-            rotations[n, s],
-            centres[n, s],
-            shapes.half[s],
-            self._box_rotation[m],
-            self._box_centre[m],
-            self._box_half[m],
+        overlap = _boxes_overlap(
+            rotations[state, shape],
+            centres[state, shape],
+            shapes.half[shape],
+            np.concatenate([self._fixed_rotation[fixed], rotations[pair_state, second]]),
+            np.concatenate([self._fixed_centre[fixed], centres[pair_state, second]]),
+            np.concatenate([self._fixed_half[fixed], shapes.half[second]]),
         )
-        world = (n[keep], s[keep], m[keep])
-        a, b = self._pairs[:, 0], self._pairs[:, 1]
-        gap = np.sum((centres_c[:, a] - centres_c[:, b]) ** 2, axis=2)
-        n, p = np.nonzero(gap < (radius[a] + radius[b]) ** 2)
-        n, i, j = candidates[n], a[p], b[p]
-        keep = _boxes_overlap(
-            rotations[n, i], centres[n, i], shapes.half[i], rotations[n, j], centres[n, j], shapes.half[j]
+        on_fixed, on_pair = overlap[: len(fixed)], overlap[len(fixed) :]
+        return (
+            (fixed_state[on_fixed], fixed_shape[on_fixed], fixed[on_fixed]),
+            (pair_state[on_pair], first[on_pair], second[on_pair]),
         )
-        pairs = (n[keep], p[keep])
-        a, k = self._static_pairs[:, 0], self._static_pairs[:, 1]
-        gap = np.sum((centres_c[:, a] - self._static_centre[k]) ** 2, axis=2)
-        n, p = np.nonzero(gap < (radius[a] + static.radius[k]) ** 2)
-        n, i, k = candidates[n], a[p], k[p]
-        keep = _boxes_overlap(
-            rotations[n, i],
-            centres[n, i],
-            shapes.half[i],
-            static.local[k, :3, :3],
-            self._static_centre[k],
-            static.half[k],
-        )
-        return [world, pairs, (n[keep], p[keep])]
 
     def _placed(self, shape: int, transform: FloatArray) -> fcl.CollisionObject:
         obj = self._shapes.objects[shape]
@@ -354,31 +363,25 @@ class CollisionChecker:
         return obj
 
     def _contacts(
-        self, transforms: FloatArray, suspects: list[tuple[np.ndarray, ...]], ok: np.ndarray | None
+        self,
+        transforms: FloatArray,
+        suspects: tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]],
+        ok: np.ndarray | None,
     ) -> list[tuple[int, str, str]]:
         """The suspects that python-fcl finds in contact, as (state, shape, other); with ``ok``,
         only the first per state, clearing its entry."""
         found = []
-        names, static_names = self._shapes.names, self._static.names
-        checks = [
-            (n, s, self._obstacle_objects[m], self.obstacles[m].name) for n, s, m in zip(*suspects[0], strict=True)
-        ]
-        checks += [
-            (n, i, (j, None), names[j]) for n, (i, j) in zip(suspects[1][0], self._pairs[suspects[1][1]], strict=True)
-        ]
-        checks += [
-            (n, i, self._static.objects[k], static_names[k])
-            for n, (i, k) in zip(suspects[2][0], self._static_pairs[suspects[2][1]], strict=True)
-        ]
-        for n, i, other, other_name in checks:
-            if ok is not None and not ok[n]:
-                continue
-            if isinstance(other, tuple):
-                other = self._placed(other[0], transforms[n, other[0]])
-            if fcl.collide(self._placed(i, transforms[n, i]), other, _REQUEST, fcl.CollisionResult()):
-                found.append((int(n), names[i], other_name))
-                if ok is not None:
-                    ok[n] = False
+        names = self._shapes.names
+        on_fixed, on_pair = suspects
+        for is_pair, (states, shapes, others) in ((False, on_fixed), (True, on_pair)):
+            for n, i, j in zip(states.tolist(), shapes.tolist(), others.tolist(), strict=True):
+                if ok is not None and not ok[n]:
+                    continue
+                other = self._placed(j, transforms[n, j]) if is_pair else self._fixed_objects[j]
+                if fcl.collide(self._placed(i, transforms[n, i]), other, _REQUEST, fcl.CollisionResult()):
+                    found.append((n, names[i], names[j] if is_pair else self._fixed_names[j]))
+                    if ok is not None:
+                        ok[n] = False
         return found
 
     def valid(self, q: FloatArray) -> np.ndarray:

@@ -14,7 +14,7 @@ nearest shoulder first, whose grasp reaches every later placement of it.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -30,6 +30,9 @@ from tampkit.components import ComponentContext, MotionRequest, MotionResult, St
 from tampkit.errors import InputError
 from tampkit.model import Failure, GeometricPlan, GeometricStep, Grasp, Pose, PrimitiveKind, Stage, Trajectory
 
+GRASP_BATCH = 4
+"""How many grasp candidates get their IK solved together (in the candidates' order)."""
+
 
 class StepFailure(Exception):
     """Carries a :class:`Failure` out of the nested step planning (caught in :meth:`OmplMotionPlanner.plan`)."""
@@ -43,18 +46,19 @@ def _failure(reason: str, message: str, **details: Any) -> Failure:
     return Failure(Stage.MOTION, reason, message, details)
 
 
+@dataclass(frozen=True)
+class _Placement:
+    q: FloatArray
+    lowering: FloatArray  # from above the place down to it
+
+
 @dataclass
 class _Held:
     arm: Arm
     name: str
     grasp: GraspCandidate
     object_in_tool: FloatArray
-
-
-@dataclass(frozen=True)
-class _Placement:
-    q: FloatArray
-    lowering: FloatArray  # from above the place down to it
+    placements: dict[int, _Placement] = field(default_factory=dict)  # by move step, found with the grasp
 
 
 class OmplMotionPlanner:
@@ -79,7 +83,7 @@ class OmplMotionPlanner:
         for spec in self.robot.arms:
             others = [other for other in self.robot.arms if other is not spec]
             fixed = {j: v for other in others for j, v in zip(other.joints, other.home, strict=True)}
-            self.arms.append(Arm(self.model, spec, base, {**fixed, **self.params.fixed_joints}))
+            self.arms.append(Arm.of(self.model, spec, base, {**fixed, **self.params.fixed_joints}))
         self._check_base()
         ou.setLogLevel(ou.LOG_ERROR)
         _seed_ompl(context.seed)
@@ -202,10 +206,21 @@ class OmplMotionPlanner:
                 problems.append(self._start_in_collision(index, name, checker, start))
                 continue
             candidates = self._candidates(name, poses[name], arm)
-            targets = np.array([object_matrix @ g.tool_in_object for g in candidates])
-            outcome = arm.ik(checker, targets, start, self._seeds(arm, start))
-            if not any(outcome.solutions):
-                blocked = sorted({b for pairs in outcome.collisions for _a, b in pairs})
+            seeds = self._seeds(arm, start)
+            reached, blocked, solved = False, set(), False
+            # IK for a few candidates at a time: the first that works ends the search.
+            for first in range(0, len(candidates), GRASP_BATCH):
+                batch = candidates[first : first + GRASP_BATCH]
+                outcome = arm.ik(checker, np.array([object_matrix @ g.tool_in_object for g in batch]), start, seeds)
+                reached |= any(outcome.reached)
+                blocked |= {b for pairs in outcome.collisions for _a, b in pairs}
+                for grasp, solutions in zip(batch, outcome.solutions, strict=True):
+                    solved |= bool(solutions)
+                    for q_grasp in solutions[:2]:
+                        found = self._try_grasp(plan, index, name, arm, checker, grasp, q_grasp, problems)
+                        if found is not None:
+                            return found
+            if not solved:
                 problems.append(
                     _failure(
                         "ik_unreachable",
@@ -213,16 +228,10 @@ class OmplMotionPlanner:
                         step=index,
                         object=name,
                         arm=arm.name,
-                        reached=any(outcome.reached),
-                        blocked_by=blocked,
+                        reached=reached,
+                        blocked_by=sorted(blocked),
                     )
                 )
-                continue
-            for grasp, solutions in zip(candidates, outcome.solutions, strict=True):
-                for q_grasp in solutions[:2]:
-                    found = self._try_grasp(plan, index, name, arm, checker, grasp, q_grasp, problems)
-                    if found is not None:
-                        return found
         raise StepFailure(_most_telling(problems))
 
     def _try_grasp(
@@ -259,6 +268,7 @@ class OmplMotionPlanner:
             if isinstance(placed, Failure):
                 problems.append(placed)
                 return None
+            held.placements[later] = placed
         path = self._free_path(index, name, arm, checker, self._q[arm.name], retreat[-1], problems)
         if path is None:
             return None
@@ -403,7 +413,7 @@ class OmplMotionPlanner:
         checker = self._holding_checker(plan, index, held)
         if not checker.valid(start)[0]:
             raise StepFailure(self._start_in_collision(index, held.name, checker, start))
-        placed = self._placement(plan, index, held, start)
+        placed = held.placements[index] if index in held.placements else self._placement(plan, index, held, start)
         if isinstance(placed, Failure):
             raise StepFailure(placed)
         up = np.array([0.0, 0.0, params.lift_distance])

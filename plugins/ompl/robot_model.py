@@ -145,13 +145,24 @@ def _check_meshes(robot: object, urdf: Path) -> None:
                     raise InputError(f"{error} (link {link.name!r})") from None
 
 
-def load_robot_model(urdf: Path) -> RobotModel:
-    """Read ``urdf``; raises :class:`InputError` naming the file and element
-    when it does not parse, has no single root, or refers to a missing mesh."""
-    import yourdfpy
+_MODELS: dict[tuple[str, int, int], RobotModel] = {}
 
+
+def load_robot_model(urdf: Path) -> RobotModel:
+    """Read ``urdf``, once per process for each path, size and modification time of the
+    file; raises :class:`InputError` naming the file and element when it does not parse,
+    has no single root, or refers to a missing mesh."""
     if not urdf.is_file():
         raise InputError(f"{urdf}: the URDF does not exist")
+    stat = urdf.stat()
+    key = (str(urdf.resolve()), stat.st_mtime_ns, stat.st_size)
+    if key not in _MODELS:
+        _MODELS[key] = _read_robot_model(urdf)
+    return _MODELS[key]
+
+
+def _read_robot_model(urdf: Path) -> RobotModel:
+    import yourdfpy
     from lxml import etree
 
     try:

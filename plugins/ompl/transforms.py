@@ -10,10 +10,14 @@ from tampkit.model import Pose
 
 
 def pose_matrix(pose: Pose) -> FloatArray:
-    """The 4x4 matrix of a pose (quaternion ``(w, x, y, z)``)."""
-    w, x, y, z = pose.orientation
+    """The 4x4 matrix of a pose (quaternion ``(w, x, y, z)``, normalised here)."""
+    w, x, y, z = np.asarray(pose.orientation, dtype=float) / np.linalg.norm(pose.orientation)
     matrix = np.eye(4)
-    matrix[:3, :3] = Rotation.from_quat((x, y, z, w)).as_matrix()
+    matrix[:3, :3] = (
+        (1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)),
+        (2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)),
+        (2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)),
+    )
     matrix[:3, 3] = pose.position
     return matrix
 
