@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import signal
 import subprocess
 import sys
@@ -55,7 +56,7 @@ def scene_problem(scene: str) -> SymbolicProblem:
     """The problem of a bundled scene, every cup on the table."""
     path = resources.config_dir() / "scene" / f"{scene}.yaml"
     node = OmegaConf.merge(OmegaConf.structured(SceneConfig), OmegaConf.load(path))
-    loaded = scene_from_config(OmegaConf.to_container(node))  # type: ignore[arg-type]
+    loaded = scene_from_config(OmegaConf.to_container(node))
     cups = [o.name for o in loaded.objects if o.type == "cup"]
     initial = ["(handempty)", *(f"(touching {c} table)" for c in cups), *(f"(stackable {c})" for c in cups)]
     return SymbolicProblem(DOMAIN, {o.name: o.type for o in loaded.objects}, SymbolicState.of(initial), loaded.goal)
@@ -66,7 +67,7 @@ def planner() -> FastDownwardPlanner:
     return FastDownwardPlanner(FastDownwardParams())
 
 
-def solve(planner: FastDownwardPlanner, prob: SymbolicProblem, *previous: SymbolicPlan) -> SymbolicPlan:
+def solve(planner: SymbolicPlanner, prob: SymbolicProblem, *previous: SymbolicPlan) -> SymbolicPlan:
     result = planner.plan(SymbolicPlanRequest(prob, tuple(previous)))
     assert result.status is StageStatus.OK, result.failure
     assert result.plan is not None
@@ -339,21 +340,21 @@ def test_bad_input_found_by_the_worker_is_raised_by_plan() -> None:
 
 def test_a_killed_worker_is_a_typed_failure_and_the_next_call_starts_a_new_one() -> None:
     planner = client(FastDownwardParams(time_limit=20))
-    solve(planner, problem(1, NO_CUP_ON_TABLE))  # type: ignore[arg-type]
+    solve(planner, problem(1, NO_CUP_ON_TABLE))
     process = worker().process
     threading.Timer(0.5, process.kill).start()
     result = planner.plan(SymbolicPlanRequest(problem(40, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")))
     assert result.status is StageStatus.FAILED and result.failure is not None
     assert result.failure.reason == "planner_error"
     assert "ended (killed by SIGKILL)" in result.failure.message
-    assert moves(solve(planner, problem(1, NO_CUP_ON_TABLE))) == ["(move cup1 tray)"]  # type: ignore[arg-type]
+    assert moves(solve(planner, problem(1, NO_CUP_ON_TABLE))) == ["(move cup1 tray)"]
     assert worker().process.pid != process.pid
 
 
 def test_a_worker_that_does_not_answer_is_stopped_within_the_time_bound(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(client_module, "GRACE_SECONDS", 0.5)
     planner = client(FastDownwardParams(time_limit=0.5))
-    solve(planner, problem(1, NO_CUP_ON_TABLE))  # type: ignore[arg-type]
+    solve(planner, problem(1, NO_CUP_ON_TABLE))
     process = worker().process
     process.send_signal(signal.SIGSTOP)
     start = time.perf_counter()
@@ -451,3 +452,13 @@ def test_the_environment_without_engines_has_the_fields_of_unified_plannings() -
     from unified_planning.environment import Environment
 
     assert set(vars(_Environment())) | {"_factory"} == set(vars(Environment()))
+
+
+def test_a_collected_planner_closes_its_session_with_the_next_message() -> None:
+    planner = client()
+    session = planner._open.session
+    del planner
+    gc.collect()
+    assert session in client_module._closed
+    solve(client(), problem(1, NO_CUP_ON_TABLE))
+    assert session not in client_module._closed

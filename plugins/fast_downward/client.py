@@ -53,8 +53,10 @@ from tampkit.model import SymbolicState
 WORKER_MODULE = "tampkit_plugins.fast_downward.worker"
 STARTUP_SECONDS = 60.0
 """How long the worker may take to import its libraries and answer its first message (about 1 s)."""
-GRACE_SECONDS = 5.0
-"""How long past a request's time the worker may take to answer."""
+GRACE_SECONDS = 10.0
+"""How long past a request's time the worker may take to answer: more than
+its fork server may take (:data:`~tampkit_plugins.fast_downward.downward.REPLY_GRACE_SECONDS`),
+so that a lost fork server is reported by the worker rather than ending it."""
 LOG_CHARACTERS = 2000
 
 
@@ -137,17 +139,17 @@ class Worker:
         if hung:
             self.process.kill()
         self._finalizer()
-        code = None if hung else self.process.returncode
-        if code is not None and code < 0:
-            ended = f" (killed by {signal.Signals(-code).name})"
+        code = self.process.returncode
+        if hung:
+            what += " and was stopped"
+        elif code is not None and code < 0:
+            what += f" (killed by {signal.Signals(-code).name})"
         elif code:
-            ended = f" (exit status {code})"
-        else:
-            ended = ""
+            what += f" (exit status {code})"
         self._stderr.seek(0, os.SEEK_END)
         self._stderr.seek(max(0, self._stderr.tell() - LOG_CHARACTERS))
         log = self._stderr.read().decode(errors="replace")
-        return WorkerLost(f"{what}{ended}; it was stopped and the next call starts a new one", log)
+        return WorkerLost(f"{what}; the next call starts a new one", log)
 
 
 def _stop(process: subprocess.Popen[bytes], owner: int) -> None:
