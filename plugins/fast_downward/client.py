@@ -2,20 +2,22 @@
 
 Process layout::
 
-    main process (tampkit)        planner worker                   fork server, one per toolchain
-    PlannerClient, one per run -> python -m ...fast_downward.worker -> forkserver.py -> per call: translate,
-       (no unified-planning)      unified-planning: domain, checks,                     then exec the search
-                                  problems, plan checks; sessions
+    main process               planner worker                        fork server, one per toolchain
+    PlannerClient, one    ->   python -m tampkit_plugins.        ->   forkserver.py; per call a child
+    per run; imports no        fast_downward.worker: unified-         translates, then becomes the
+    unified-planning           planning, domains, problems, plan      search binary
+                               checks; a session per client
 
-The main process never imports unified-planning (its engines alone cost
-over a second to import). Building a planner returns at once: it starts the
+The main process never imports unified-planning, and the worker not its
+engines (over a second to import: :func:`~tampkit_plugins.fast_downward.domain.environment`).
+Building a planner returns at once: it starts the
 worker if this process has none yet and opens a session there, and the
 worker imports its libraries, parses and checks the domain and starts its
 fork server while the main process builds the other components (on the
 other core). The worker then lives as long as the main process and serves
-every planner built later (the runs of a sweep, a test session), each in
-its own session, so that a run's plans do not depend on the runs before it
-while the parsed domains, written domain files and fork servers are kept.
+every planner built later (the runs of a sweep, a test session), so that
+they do not pay for its start and the domain parse again; each planner has
+its own session, so that a run's plans do not depend on the runs before it.
 
 Requests and results are the plain dataclasses of :mod:`tampkit.components`,
 pickled (:mod:`tampkit_plugins.fast_downward.protocol`). Bad input found in

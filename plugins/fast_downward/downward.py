@@ -9,10 +9,12 @@ the translator the driver runs), about 0.2 s a call; the translator and the
 search binary are the ones the driver runs, with the same options, so the
 plans are the same.
 
-A process has one fork server per toolchain, started when it is first
-needed, restarted if it dies, and ended when the process exits; all calls
-write their files into one working directory of the process (the domain
-once per text, the problem per call), removed at exit.
+A process (in a run, the planner worker: the process layout is described in
+:mod:`tampkit_plugins.fast_downward.client`) has one fork server per
+toolchain, started when a planner for it is made, restarted if it dies, and
+ended when the process exits; all calls write their files into one working
+directory of the process (the domain once per text, the problem per call),
+removed at exit.
 """
 
 from __future__ import annotations

@@ -19,13 +19,15 @@ def _cups_primitives() -> dict[str, Any]:
 class PlannerParams:
     """What both planners share.
 
-    ``time_limit`` (seconds) and ``memory_limit_mb`` bound every planner
-    process; ``learned_predicates`` are the predicates the geometry realises;
+    ``time_limit`` (seconds) bounds every planner call and
+    ``memory_limit_mb`` the translator and the search of each call;
+    ``learned_predicates`` are the predicates the geometry realises;
     ``primitives`` is the domain's primitives map (the config interpolates
     ``${domain.primitives}``): its ``move`` entries say which argument of an
     action schema is the object it places. ``domain`` (``${domain.pddl}``),
-    when set, is checked against the scene's objects and goal when the planner
-    is built, so that a bad domain or goal stops a run before it starts.
+    when set, is checked against the scene's objects and goal as soon as the
+    planner worker is up, and a bad domain or goal stops the run when it
+    first asks for a plan.
     """
 
     domain: str = ""
@@ -47,7 +49,7 @@ class FastDownwardParams(PlannerParams):
 
 @dataclass
 class SymkParams(PlannerParams):
-    """SymK's top-k search: each planner process enumerates up to
+    """SymK's top-k search: each SymK run enumerates up to
     ``number_of_plans`` plans with distinct action multisets, cheapest first;
     when none of them is new, four times as many, up to ``max_plans``."""
 
