@@ -76,6 +76,12 @@ class Arm:
         """Collision-free IK solutions for each tool target (T, 4, 4) (``seeds`` (S, n) for a
         numeric solver), at most :data:`MAX_CHECKED` of the nearest per target checked."""
         q, reached = self.solver.candidates(targets, reference, seeds)
+        return self.collision_free(checker, q, reached, reference)
+
+    def collision_free(
+        self, checker: CollisionChecker, q: FloatArray, reached: np.ndarray, reference: FloatArray
+    ) -> IkOutcome:
+        """:meth:`ik` for candidates (T, K, n) that :meth:`IkSolver.candidates` found."""
         distance = np.where(reached, np.linalg.norm(q - reference, axis=2), np.inf)
         order = np.argsort(distance, axis=1, kind="stable")[:, :MAX_CHECKED]
         chosen = np.take_along_axis(q, order[..., None], axis=1)
@@ -83,7 +89,7 @@ class Arm:
         valid = usable.copy()
         valid[usable] = checker.valid(chosen[usable])
         solutions, collisions = [], []
-        for t in range(len(targets)):
+        for t in range(len(q)):
             distinct: list[FloatArray] = []
             for solution in chosen[t][valid[t]]:
                 if all(np.linalg.norm(solution - other) > 1e-2 for other in distinct):

@@ -20,6 +20,9 @@ class OmplParams:
     robot's base to the object). The hand approaches and retreats
     ``approach_distance`` along the tool axis and lifts and lowers objects
     ``lift_distance`` vertically, in ``straight_steps`` Cartesian steps.
+    Before planning a free motion, the planner tries via points with the tool
+    ``via_height`` metres above the higher end (midway, above the goal, above
+    both ends; 0: never).
     ``fixed_joints`` sets joints that are never planned (a torso), which
     otherwise rest at 0 clipped to their limits. Free motions keep
     ``clearance`` metres from the movable objects they do not handle (the
@@ -50,6 +53,7 @@ class OmplParams:
     approach_distance: float = 0.08
     lift_distance: float = 0.08
     straight_steps: int = 8
+    via_height: float = 0.12
     ik_seeds: int = 6
     held_margin: float = 0.003
     velocity_scale: float = 0.5

@@ -14,11 +14,12 @@ nearest shoulder first, whose grasp reaches every later placement of it.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
-from tampkit_plugins.ompl.arm import Arm
+from tampkit_plugins.ompl.arm import Arm, IkOutcome
 from tampkit_plugins.ompl.collision import CollisionChecker, HeldObject, Obstacle, object_solid, scene_obstacles
 from tampkit_plugins.ompl.grasps import GraspCandidate, side_grasps, top_grasps
 from tampkit_plugins.ompl.params import OmplParams
@@ -207,6 +208,7 @@ class OmplMotionPlanner:
                 continue
             candidates = self._candidates(name, poses[name], arm)
             seeds = self._seeds(arm, start)
+            placements: dict[tuple[int, int], _Placement | Failure] = {}
             reached, blocked, solved = False, set(), False
             # IK for a few candidates at a time: the first that works ends the search.
             for first in range(0, len(candidates), GRASP_BATCH):
@@ -217,7 +219,7 @@ class OmplMotionPlanner:
                 for grasp, solutions in zip(batch, outcome.solutions, strict=True):
                     solved |= bool(solutions)
                     for q_grasp in solutions[:2]:
-                        found = self._try_grasp(plan, index, name, arm, checker, grasp, q_grasp, problems)
+                        found = self._try_grasp(plan, index, arm, checker, grasp, q_grasp, placements, problems)
                         if found is not None:
                             return found
             if not solved:
@@ -238,14 +240,24 @@ class OmplMotionPlanner:
         self,
         plan: GeometricPlan,
         index: int,
-        name: str,
         arm: Arm,
         checker: CollisionChecker,
         grasp: GraspCandidate,
         q_grasp: FloatArray,
+        placements: dict[tuple[int, int], _Placement | Failure],
         problems: list[Failure],
     ) -> tuple[Grasp, Trajectory] | None:
+        """The grasp at ``q_grasp``, if the hand gets there and can put the object down at
+        every later move. The object sits in the hand the same way whichever configuration
+        reaches the grasp, so ``placements`` keeps each placement by (move step, grasp)."""
         params = self.params
+        name = plan.steps[index].action.args[plan.steps[index].primitive.object_arg]
+        laters = _later_moves(plan, index, name)
+        known = [placements.get((later, id(grasp))) for later in laters]
+        failed = [placed for placed in known if isinstance(placed, Failure)]
+        if failed:
+            problems.append(failed[0])
+            return None
         tool = arm.open.tool(q_grasp)[0]
         back = -tool[:3, 2] * params.approach_distance
         retreat = arm.straight(checker, q_grasp, back, params.straight_steps, params.resolution)
@@ -263,8 +275,11 @@ class OmplMotionPlanner:
             return None
         object_in_tool = np.linalg.inv(tool) @ pose_matrix(plan_pose(plan, index, name))
         held = _Held(arm, name, grasp, object_in_tool)
-        for later in _later_moves(plan, index, name):
-            placed = self._placement(plan, later, held, q_grasp)
+        for later in laters:
+            key = (later, id(grasp))
+            if key not in placements:
+                placements[key] = self._placement(plan, later, held, q_grasp)
+            placed = placements[key]
             if isinstance(placed, Failure):
                 problems.append(placed)
                 return None
@@ -299,6 +314,7 @@ class OmplMotionPlanner:
             time_limit=self._deadline.bounded(params.time_limit),
             simplify_time=self._deadline.bounded(params.simplify_time),
             resolution=params.resolution,
+            vias=lambda: self._vias(arm, checker, start, goal),
         )
         if result.path is None:
             problems.append(
@@ -312,6 +328,35 @@ class OmplMotionPlanner:
                 )
             )
         return result.path
+
+    def _vias(
+        self, arm: Arm, checker: CollisionChecker, start: FloatArray, goal: FloatArray
+    ) -> Iterator[list[FloatArray]]:
+        """Via points for a free motion, with the tool ``via_height`` above the higher end:
+        midway between the ends, then above the goal, then above the start and the goal
+        (a lift over what lies between is often all it takes). Each is solved only when
+        the one before does not do."""
+        if self.params.via_height <= 0:
+            return
+        ends = arm.open.tool(np.vstack([start, goal]))
+        height = max(ends[0, 2, 3], ends[1, 2, 3]) + self.params.via_height
+
+        def above(position: FloatArray, turned_as: FloatArray, reference: FloatArray) -> FloatArray | None:
+            target = turned_as.copy()
+            target[:3, 3] = (position[0], position[1], height)
+            solutions = arm.ik(checker, target[None], reference, self._seeds(arm, reference)).solutions[0]
+            return solutions[0] if solutions else None
+
+        middle = above(0.5 * (ends[0, :3, 3] + ends[1, :3, 3]), ends[0], 0.5 * (start + goal))
+        if middle is not None:
+            yield [middle]
+        over_goal = above(ends[1, :3, 3], ends[1], goal)
+        if over_goal is None:
+            return
+        yield [over_goal]
+        over_start = above(ends[0, :3, 3], ends[0], start)
+        if over_start is not None:
+            yield [over_start, over_goal]
 
     # --- move -------------------------------------------------------------------
 
@@ -339,19 +384,53 @@ class OmplMotionPlanner:
         """Where the arm puts ``held`` down at step ``index``, with the lowering, and
         checked that the gripper can open and retreat there. Where the object goes into
         another one (a nested cup), the gripper keeps ``nest_clearance`` from that one."""
-        params, arm = self.params, held.arm
+        arm = held.arm
         after = dict(plan.steps[index].state.poses)
-        checker = self._holding_checker(plan, index, held)
-        release_checker = CollisionChecker(arm.open, scene_obstacles(self.scene, after))
         into = self._containers(held.name, after)
         placed = pose_matrix(after[held.name])
         if into:
-            checker, release_checker = self._grown_checker(checker, into), self._grown_checker(release_checker, into)
             placed = self._on_axis(placed, after, into)
         target = placed @ np.linalg.inv(held.object_in_tool)
-        outcome = arm.ik(checker, target[None], reference, self._seeds(arm, reference))
-        where = f"step {index}: {held.name} cannot be placed with the grasp {held.grasp.describe()}"
-        blocked: set[str] = {b for _a, b in outcome.collisions[0]}
+        candidates, reached = arm.solver.candidates(target[None], reference, self._seeds(arm, reference))
+        blocked: set[str] = set()
+        if reached.any():
+            checker = self._holding_checker(plan, index, held)
+            release_checker = CollisionChecker(arm.open, scene_obstacles(self.scene, after))
+            if into:
+                checker, release_checker = (
+                    self._grown_checker(checker, into),
+                    self._grown_checker(release_checker, into),
+                )
+            found = self._put_down(
+                arm, checker, release_checker, arm.collision_free(checker, candidates, reached, reference), blocked
+            )
+            if found is not None:
+                return found
+        detail = f"; the gripper would hit {', '.join(sorted(blocked))}" if blocked else ""
+        return _failure(
+            "ik_unreachable",
+            f"step {index}: {held.name} cannot be placed with the grasp {held.grasp.describe()}"
+            + (detail or ("" if reached.any() else ": out of reach")),
+            step=index,
+            object=held.name,
+            arm=arm.name,
+            grasp=held.grasp.describe(),
+            reached=bool(reached.any()),
+            blocked_by=sorted(blocked),
+        )
+
+    def _put_down(
+        self,
+        arm: Arm,
+        checker: CollisionChecker,
+        release_checker: CollisionChecker,
+        outcome: IkOutcome,
+        blocked: set[str],
+    ) -> _Placement | None:
+        """The first placement of ``outcome`` from which the hand rises with the object and,
+        opened, retreats; what the gripper would hit goes into ``blocked``."""
+        params = self.params
+        blocked |= {b for _a, b in outcome.collisions[0]}
         for q_place in outcome.solutions[0]:
             up = np.array([0.0, 0.0, params.lift_distance])
             rise = arm.straight(checker, q_place, up, params.straight_steps, params.resolution)
@@ -365,18 +444,7 @@ class OmplMotionPlanner:
             if arm.straight(release_checker, q_place, back, params.straight_steps, params.resolution) is None:
                 continue
             return _Placement(q_place, rise[::-1])
-        reached = outcome.reached[0]
-        detail = f"; the gripper would hit {', '.join(sorted(blocked))}" if blocked else ""
-        return _failure(
-            "ik_unreachable",
-            where + (detail or ("" if reached else ": out of reach")),
-            step=index,
-            object=held.name,
-            arm=arm.name,
-            grasp=held.grasp.describe(),
-            reached=reached,
-            blocked_by=sorted(blocked),
-        )
+        return None
 
     def _containers(self, name: str, poses: dict[str, Pose]) -> list[str]:
         """The movable objects that ``name`` is inside at ``poses`` (their solids overlap,

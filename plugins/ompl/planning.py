@@ -1,9 +1,10 @@
 """Joint-space path planning with an OMPL geometric planner and the batched collision checker.
 
-A free straight segment from start to goal is taken as it is; otherwise OMPL
-plans, checking edges through a :class:`ompl.base.MotionValidator` subclass
-that interpolates the whole edge at the configured resolution and checks all
-its states in one vectorised call. The path is then shortened here
+A free straight segment from start to goal, or straight segments through via
+points the caller suggests, is taken as it is; otherwise OMPL plans, checking edges
+through a :class:`ompl.base.MotionValidator` subclass that interpolates the
+whole edge at the configured resolution and checks all its states in one
+vectorised call. The path is then shortened here
 (:func:`shortcut`) rather than by OMPL's simplifier, whose time-bounded
 passes cost many times the solve and depend on the machine's speed.
 """
@@ -11,6 +12,7 @@ passes cost many times the solve and depend on the machine's speed.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -84,10 +86,12 @@ class JointSpacePlanner:
         time_limit: float,
         simplify_time: float,
         resolution: float,
+        vias: Callable[[], Iterable[list[FloatArray]]] = tuple,
     ) -> PathResult:
         """A path from ``start`` to ``goal``; both must be valid. A free straight
-        segment is returned as it is, without calling OMPL; a planned path is
-        shortened for at most ``simplify_time`` seconds."""
+        segment, or the segments through the first free sequence of configurations
+        that ``vias()`` suggests, is returned as it is, without calling OMPL; a
+        planned path is shortened for at most ``simplify_time`` seconds."""
         import time
 
         from ompl import base as ob
@@ -96,6 +100,10 @@ class JointSpacePlanner:
         started = time.perf_counter()
         if checker.motion_valid(start, goal, resolution):
             return PathResult(np.array([start, goal]), "direct", time.perf_counter() - started)
+        for waypoints in vias():
+            path = np.array([start, *waypoints, goal])
+            if all(checker.motion_valid(a, b, resolution) for a, b in itertools.pairwise(path)):
+                return PathResult(path, "via", time.perf_counter() - started)
         dof = len(start)
         space = ob.RealVectorStateSpace(dof)
         bounds = ob.RealVectorBounds(dof)
