@@ -141,12 +141,14 @@ class AnalyticIk:
             arm, ok = self._shoulder_elbow(wrist_target, np.asarray(redundant, dtype=float))
         else:
             arm, ok = self._planar(wrist_target)
+        count = 2 * arm.shape[1]
+        if not ok.any():  # every wrist centre out of reach
+            return np.zeros((len(targets), count, len(self._axes))), np.zeros((len(targets), count), dtype=bool)
         rotation = self._axes[0].rotations(arm[..., 0])
         for j in range(1, arm.shape[-1]):
             rotation = rotation @ self._axes[j].rotations(arm[..., j])
         wrist, wrist_ok = self._wrist.solve(np.swapaxes(rotation, -1, -2) @ motion[:, None, :3, :3])
-        count = arm.shape[1]
-        q = np.concatenate([np.repeat(arm[:, :, None], 2, axis=2), wrist], axis=-1).reshape(len(targets), 2 * count, -1)
+        q = np.concatenate([np.repeat(arm[:, :, None], 2, axis=2), wrist], axis=-1).reshape(len(targets), count, -1)
         q = np.mod(q + np.pi, 2.0 * np.pi) - np.pi
         reached = (ok[:, :, None] & wrist_ok).reshape(len(targets), -1)
         return q, reached & self._reaches(q, targets)

@@ -131,10 +131,21 @@ class IkSolver:
         # a turn along the line, which is a jump that the caller refuses anyway.
         options, inside = nearest_turns(solutions, start, self.kinematics.lower, self.kinematics.upper)
         usable = reached & inside
-        path, previous = [], start
+        if not usable.any(axis=1).all():
+            return None
+        branch = int(np.argmin(_distances(options[0], start, usable[0])))
+        path = options[:, branch]
+        previous = np.vstack([start[None], path[:-1]])
+        nearest = np.argmin(_distances(options, previous[:, None], usable), axis=1)
+        if usable[:, branch].all() and (nearest == branch).all():
+            return path  # the same solution of the closed form is the nearest one at every step
+        steps, last = [], start
         for step, ok in zip(options, usable, strict=True):
-            if not ok.any():
-                return None
-            previous = step[np.argmin(np.where(ok, np.sum((step - previous) ** 2, axis=1), np.inf))]
-            path.append(previous)
-        return np.array(path)
+            last = step[np.argmin(_distances(step, last, ok))]
+            steps.append(last)
+        return np.array(steps)
+
+
+def _distances(options: FloatArray, reference: FloatArray, usable: np.ndarray) -> FloatArray:
+    """Squared distances (..., K) of the options (..., K, n) from ``reference``; infinite where not usable."""
+    return np.where(usable, np.sum((options - reference) ** 2, axis=-1), np.inf)

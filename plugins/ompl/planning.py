@@ -196,6 +196,11 @@ def shortcut(
 
 
 def densify(path: FloatArray, resolution: float) -> FloatArray:
-    """The path with its segments interpolated at ``resolution`` (for checking, not output)."""
-    pieces = [interpolate(a, b, resolution)[:-1] for a, b in itertools.pairwise(path)]
-    return np.vstack([*pieces, path[-1:]])
+    """The path with its segments interpolated at ``resolution`` (for checking, not output):
+    the states :func:`interpolate` gives for each segment, in one batch."""
+    steps = np.diff(path, axis=0)
+    counts = np.maximum(1, np.ceil(np.linalg.norm(steps, axis=1) / resolution)).astype(int)
+    segment = np.repeat(np.arange(len(steps)), counts)
+    firsts = np.repeat(np.cumsum(counts) - counts, counts)
+    fraction = (np.arange(len(segment)) - firsts) / counts[segment]
+    return np.vstack([path[segment] + fraction[:, None] * steps[segment], path[-1:]])

@@ -23,9 +23,27 @@ def pose_matrix(pose: Pose) -> FloatArray:
 
 
 def matrix_pose(matrix: FloatArray) -> Pose:
-    """The pose of a 4x4 rigid transform."""
-    x, y, z, w = Rotation.from_matrix(matrix[:3, :3]).as_quat()
-    return Pose(tuple(float(v) for v in matrix[:3, 3]), (float(w), float(x), float(y), float(z)))
+    """The pose of a 4x4 rigid transform (quaternion with ``w >= 0``)."""
+    r = np.asarray(matrix, dtype=float)[:3, :3]
+    diagonal = np.diag(r)
+    # From the largest of 4 w^2, 4 x^2, 4 y^2, 4 z^2 (each 1 plus or minus the diagonal), for precision.
+    largest = int(np.argmax([diagonal.sum(), *diagonal]))
+    if largest == 0:
+        s = 2.0 * np.sqrt(1.0 + diagonal.sum())
+        quaternion = (0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s)
+    elif largest == 1:
+        s = 2.0 * np.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2])
+        quaternion = ((r[2, 1] - r[1, 2]) / s, 0.25 * s, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s)
+    elif largest == 2:
+        s = 2.0 * np.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2])
+        quaternion = ((r[0, 2] - r[2, 0]) / s, (r[0, 1] + r[1, 0]) / s, 0.25 * s, (r[1, 2] + r[2, 1]) / s)
+    else:
+        s = 2.0 * np.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1])
+        quaternion = ((r[1, 0] - r[0, 1]) / s, (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, 0.25 * s)
+    q = np.array(quaternion) / np.linalg.norm(quaternion)
+    if q[0] < 0.0:
+        q = -q
+    return Pose(tuple(float(v) for v in matrix[:3, 3]), tuple(float(v) for v in q))
 
 
 def rotation_error(target: FloatArray, current: FloatArray) -> FloatArray:
