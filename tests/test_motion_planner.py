@@ -2,17 +2,29 @@
 
 from __future__ import annotations
 
+import itertools
 import sys
 from dataclasses import asdict, replace
 from pathlib import Path
 from typing import Any
 
+import fcl
 import numpy as np
 import pytest
 from tampkit_plugins.ompl import build
-from tampkit_plugins.ompl.collision import CollisionChecker, scene_obstacles
+from tampkit_plugins.ompl.collision import (
+    CollisionChecker,
+    HeldObject,
+    Obstacle,
+    adjacent_pairs,
+    interpolate,
+    object_solid,
+    scene_obstacles,
+)
+from tampkit_plugins.ompl.grasps import top_grasps
+from tampkit_plugins.ompl.kinematics import ArmKinematics
 from tampkit_plugins.ompl.params import OmplParams
-from tampkit_plugins.ompl.planning import densify
+from tampkit_plugins.ompl.planning import densify, shortcut
 
 from tampkit import testing
 from tampkit.components import ComponentContext, ComponentKind, MotionRequest, StageStatus
@@ -161,3 +173,104 @@ def test_state_poses_are_untouched(tray_result: Any) -> None:
     _scene, _robot, plan, result = tray_result
     assert [s.state for s in result.plan.steps] == [s.state for s in plan.steps]
     assert isinstance(result.plan.initial, GeometricState)
+
+
+def _solid(kind: str, dims: tuple[float, ...], transform: np.ndarray) -> fcl.CollisionObject:
+    geometry = {
+        "box": lambda: fcl.Box(*dims),
+        "cylinder": lambda: fcl.Cylinder(*dims),
+        "sphere": lambda: fcl.Sphere(*dims),
+    }
+    return fcl.CollisionObject(geometry[kind](), fcl.Transform(transform[:3, :3], transform[:3, 3]))
+
+
+def _exhaustive_valid(
+    kinematics: ArmKinematics, obstacles: list[Obstacle], q: np.ndarray, held: HeldObject | None, ignores: set[str]
+) -> bool:
+    """Every shape against every obstacle and every other shape, with python-fcl alone."""
+    if not kinematics.within_limits(q)[0]:
+        return False
+    model = kinematics.model
+    frames = kinematics.forward(q)
+    moving = [
+        (link, _solid(shape.kind, shape.dims, kinematics.link_transform(frames, link)[0] @ shape.origin))
+        for link in kinematics.moving_links
+        for shape in model.shapes.get(link, ())
+    ]
+    if held is not None:
+        moving.append(("held", _solid(held.kind, held.dims, kinematics.tool(q)[0] @ held.in_tool)))
+    static = [
+        (link, _solid(shape.kind, shape.dims, transform @ shape.origin))
+        for link, transform in kinematics.static_links.items()
+        for shape in model.shapes.get(link, ())
+    ]
+    world = [(o.name, _solid(o.kind, o.dims, o.centre)) for o in obstacles]
+    excluded = adjacent_pairs(model)
+
+    def collide(a: fcl.CollisionObject, b: fcl.CollisionObject) -> bool:
+        return bool(fcl.collide(a, b, fcl.CollisionRequest(), fcl.CollisionResult()))
+
+    for i, (link, solid) in enumerate(moving):
+        is_held = link == "held"
+        if any(collide(solid, other) for name, other in world if not (is_held and name in ignores)):
+            return False
+        if any(collide(solid, other) for name, other in static if is_held or frozenset((link, name)) not in excluded):
+            return False
+        for name, other in moving[i + 1 :]:
+            touching = name == "held" and held is not None and link in held.touching_links
+            if name != link and not touching and frozenset((link, name)) not in excluded and collide(solid, other):
+                return False
+    return True
+
+
+@pytest.mark.parametrize("robot", ["kuka", "justin"])
+@pytest.mark.parametrize("holding", [False, True])
+def test_the_checker_agrees_with_python_fcl_on_every_pair(robot: str, holding: bool) -> None:
+    scene, spec = load("tray_a", robot)
+    arm = _planner(scene, spec).arms[0]
+    cup = scene.movable[0]
+    held, ignores = None, {"tray"}
+    kinematics = arm.open
+    if holding:
+        local = object_solid(cup, Pose((0.0, 0.0, 0.0)), shrink=0.003)
+        in_tool = np.linalg.inv(top_grasps(cup, [0.0], 0.03)[0].tool_in_object) @ local.centre
+        links = {kinematics.model.joints[j].child for j in arm.spec.gripper_joints} | {arm.spec.tool_link}
+        held = HeldObject(cup.name, local.kind, local.dims, in_tool, frozenset(links))
+        kinematics = arm.holding(0.5 * cup.size[0])
+    obstacles = scene_obstacles(scene, dict(scene.initial.poses), skip=[cup.name] if holding else [])
+    checker = CollisionChecker(kinematics, obstacles, held=held, held_ignores=ignores)
+    rng = np.random.default_rng(11)
+    q = arm.home + rng.normal(0.0, 0.7, size=(400, len(arm.home)))
+    expected = np.array([_exhaustive_valid(kinematics, obstacles, row[None], held, ignores) for row in q])
+    assert 0.1 < expected.mean() < 0.9  # both kinds of configuration are tested
+    np.testing.assert_array_equal(checker.valid(q), expected)
+
+
+def test_shortcutting_straightens_a_free_detour_and_keeps_a_path_free() -> None:
+    scene, robot = load("tray_a")
+    arm = _planner(scene, robot).arms[0]
+    checker = CollisionChecker(arm.open, scene_obstacles(scene, dict(scene.initial.poses)))
+    turns = np.array([[0.0, 0, 0, 0, 0, 0], [0.3, 0, 0, 0, 0, 0], [0.3, 0, 0, 0.3, 0, 0], [0, 0, 0, 0.3, 0, 0]])
+    detour = arm.home + turns
+    assert checker.valid(densify(detour, 0.02)).all()
+    rng = np.random.default_rng(0)
+    np.testing.assert_allclose(shortcut(checker, detour, 0.02, rng, 10, np.inf), detour[[0, -1]])
+    walled, _robot, plan = _walled()
+    result = _planner(walled, robot, via_height=0.0).plan(MotionRequest(plan))
+    assert result.status is StageStatus.OK, result.failure
+    wall = CollisionChecker(arm.open, scene_obstacles(walled, dict(plan.initial.poses)))
+    path = np.array(result.plan.steps[0].trajectory.waypoints)[:-1, :6]
+    assert wall.valid(densify(path, 0.02)).all()
+
+
+def test_densify_gives_the_states_of_each_segment() -> None:
+    path = np.random.default_rng(2).normal(size=(5, 6))
+    pieces = [interpolate(a, b, 0.05)[:-1] for a, b in itertools.pairwise(path)]
+    np.testing.assert_allclose(densify(path, 0.05), np.vstack([*pieces, path[-1:]]))
+
+
+def test_a_seed_gives_the_same_plan(tray_result: Any) -> None:
+    scene, robot, _plan, _result = tray_result
+    plan = tray_plan(scene, cups=1)
+    first, second = (_planner(scene, robot).plan(MotionRequest(plan)) for _ in range(2))
+    assert [s.trajectory for s in first.plan.steps] == [s.trajectory for s in second.plan.steps]

@@ -10,13 +10,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yourdfpy
+from tampkit_plugins.ompl.analytic_ik import analytic_solver
 from tampkit_plugins.ompl.collision import CollisionChecker, scene_obstacles
 from tampkit_plugins.ompl.grasps import top_grasps
-from tampkit_plugins.ompl.ik import solve_ik
+from tampkit_plugins.ompl.ik import IkSolver, nearest_turns, solve_ik
 from tampkit_plugins.ompl.kinematics import ArmKinematics
 from tampkit_plugins.ompl.planner import OmplMotionPlanner
 from tampkit_plugins.ompl.robot_model import check_robot_spec, load_robot_model
-from tampkit_plugins.ompl.transforms import pose_matrix
+from tampkit_plugins.ompl.transforms import matrix_pose, pose_matrix
 
 from tampkit.errors import InputError
 from tampkit.model import Pose
@@ -123,6 +124,79 @@ def test_ik_reports_an_unreachable_target() -> None:
     )
     _q, converged = solve_ik(kinematics, target[None], np.array(arm_spec.home)[None])
     assert not converged[0]
+
+
+@pytest.mark.parametrize(("robot", "arm"), [("kuka", 0), ("justin", 0), ("justin", 1)])
+def test_the_closed_form_finds_the_configuration_of_random_poses(robot: str, arm: int) -> None:
+    kinematics, _arm_spec = _arm(robot, arm)
+    solver = analytic_solver(kinematics)
+    assert solver is not None and solver.redundant == (robot == "justin")
+    q = np.random.default_rng(7).uniform(kinematics.lower, kinematics.upper, size=(40, len(kinematics.joints)))
+    targets = kinematics.tool(q)
+    solutions, reached = solver.solve(targets, q[:, 2] if solver.redundant else None)
+    # every solution it reports reaches its target ...
+    tools = kinematics.tool(solutions[reached])
+    np.testing.assert_allclose(tools, np.repeat(targets, reached.sum(axis=1), axis=0), atol=1e-6)
+    # ... and one of them is the configuration the pose came from, up to whole turns
+    turned, _inside = nearest_turns(solutions, q[:, None], kinematics.lower, kinematics.upper)
+    assert np.all(np.any(reached & (np.abs(turned - q[:, None]).max(axis=2) < 1e-6), axis=1))
+
+
+def test_ik_candidates_are_within_the_limits_and_nearest_the_reference_turn() -> None:
+    kinematics, arm_spec = _arm()
+    home = np.array(arm_spec.home)
+    target = kinematics.tool(home + 0.1)
+    q, reached = IkSolver(kinematics).candidates(target, home, home[None])
+    assert reached.any()
+    assert kinematics.within_limits(q[reached]).all()
+    # a6 turns almost two full turns: the solution at home + 0.1 is found as it is, not a turn away
+    assert np.abs(q[reached] - (home + 0.1)).max(axis=1).min() < 1e-6
+
+
+def test_an_arm_without_a_spherical_wrist_gets_the_numeric_solver(tmp_path: Path) -> None:
+    _scene, spec = load("tray_a", "kuka")
+    text = spec.urdf.read_text()
+    wrist = '<joint name="a6" type="revolute">\n    <origin xyz="0.08 0 0" rpy="0 0 0"/>'
+    assert wrist in text
+    offset = tmp_path / "offset_wrist.urdf"
+    offset.write_text(text.replace(wrist, wrist.replace("0.08 0 0", "0.08 0.03 0")))
+    arm_spec = spec.arms[0]
+    opened = {j: arm_spec.gripper_open for j in arm_spec.gripper_joints}
+    model = load_robot_model(offset)
+    kinematics = ArmKinematics(model, arm_spec.joints, arm_spec.tool_link, pose_matrix(spec.base), opened)
+    solver = IkSolver(kinematics)
+    assert solver.analytic is None
+    home = np.array(arm_spec.home)
+    q, reached = solver.candidates(kinematics.tool(home + 0.05), home, home[None])
+    assert reached.any()
+    np.testing.assert_allclose(kinematics.tool(q[reached])[0], kinematics.tool(home + 0.05)[0], atol=1e-3)
+
+
+@pytest.mark.parametrize("robot", ["kuka", "justin"])
+def test_a_straight_tool_line_is_followed_without_jumps(robot: str) -> None:
+    kinematics, arm_spec = _arm(robot)
+    start = np.array(arm_spec.home)
+    line = np.repeat(kinematics.tool(start), 8, axis=0)
+    line[:, 2, 3] -= np.linspace(0.01, 0.08, 8)
+    path = IkSolver(kinematics).along(line, start)
+    assert path is not None
+    np.testing.assert_allclose(kinematics.tool(path), line, atol=1e-6)
+    assert np.abs(np.diff(np.vstack([start, path]), axis=0)).max() < 0.1
+    if robot == "justin":
+        np.testing.assert_allclose(path[:, 2], start[2], atol=1e-12)  # the redundant joint keeps its value
+
+
+def test_poses_and_matrices_convert_both_ways() -> None:
+    rng = np.random.default_rng(4)
+    for _ in range(50):
+        pose = Pose(tuple(rng.normal(size=3)), tuple(rng.normal(size=4)))
+        matrix = pose_matrix(pose)
+        np.testing.assert_allclose(matrix[:3, :3] @ matrix[:3, :3].T, np.eye(3), atol=1e-12)
+        back = matrix_pose(matrix)
+        assert back.orientation[0] >= 0.0
+        np.testing.assert_allclose(pose_matrix(back), matrix, atol=1e-12)
+    half_turn = np.diag([1.0, -1.0, -1.0, 1.0])
+    np.testing.assert_allclose(pose_matrix(matrix_pose(half_turn)), half_turn, atol=1e-12)
 
 
 def test_a_urdf_that_does_not_parse_names_the_file(tmp_path: Path) -> None:

@@ -412,11 +412,21 @@ class CollisionChecker:
         ]
 
     def motion_valid(self, start: FloatArray, end: FloatArray, resolution: float) -> bool:
-        """Whether the straight joint-space segment is valid at every ``resolution`` (radians)."""
-        return bool(np.all(self.valid(interpolate(start, end, resolution))))
+        """Whether the straight joint-space segment is valid at every ``resolution`` (radians).
+        A long segment is checked at every :data:`COARSE_STRIDE`-th state first: a blocked
+        segment is usually blocked over several states, and then the rest are not needed."""
+        states = interpolate(start, end, resolution)
+        if len(states) > 2 * COARSE_STRIDE:
+            if not self.valid(states[::COARSE_STRIDE]).all():
+                return False
+            states = np.delete(states, np.s_[::COARSE_STRIDE], axis=0)
+        return bool(self.valid(states).all())
 
 
 _REQUEST = fcl.CollisionRequest()
+
+COARSE_STRIDE = 6
+"""Every how many states of a long segment the first, coarse check takes."""
 
 
 def interpolate(start: FloatArray, end: FloatArray, resolution: float) -> FloatArray:
