@@ -45,15 +45,17 @@ SETTINGS = {
     "friction_grasp": {"grasp": "friction"},
     "sapien_defaults": {
         "timestep": 0.01,
+        "robot_timestep": 0.01,
         "solver_position_iterations": 10,
         "solver_velocity_iterations": 1,
-        "contact_every": 1,
+        "contact_interval": 0.01,
     },
     "fine_step": {
         "timestep": 0.001,
+        "robot_timestep": 0.001,
         "solver_position_iterations": 10,
         "solver_velocity_iterations": 1,
-        "contact_every": 1,
+        "contact_interval": 0.001,
     },
 }
 

@@ -9,6 +9,7 @@ that a plan does not move are welded where :func:`rest_positions` puts them."""
 
 from __future__ import annotations
 
+import bisect
 from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 
@@ -32,23 +33,20 @@ _GRIPPER_STIFFNESS = 1.0e4
 _GRIPPER_DAMPING = 1.0e2
 
 
-@dataclass(frozen=True)
-class JointTargets:
-    """Positions and velocities for named joints at one instant."""
-
-    names: tuple[str, ...]
-    positions: FloatArray
-    velocities: FloatArray
-
-
 class TrajectoryProfile:
     """A trajectory as piecewise-linear functions of time, starting at 0."""
 
     def __init__(self, trajectory: Trajectory) -> None:
         self.names = trajectory.joint_names
-        self._times = np.asarray(trajectory.times, dtype=np.float64) - trajectory.times[0]
-        self._points = np.asarray(trajectory.waypoints, dtype=np.float64).reshape(len(self._times), len(self.names))
-        self.duration = float(self._times[-1])
+        times = np.asarray(trajectory.times, dtype=np.float64) - trajectory.times[0]
+        self._points = np.asarray(trajectory.waypoints, dtype=np.float64).reshape(len(times), len(self.names))
+        spans = np.diff(times)
+        steps = np.diff(self._points, axis=0)
+        moving = spans > 0
+        self._velocities = np.zeros_like(steps)
+        self._velocities[moving] = steps[moving] / spans[moving, None]
+        self._times = times.tolist()
+        self.duration = self._times[-1]
 
     @property
     def start(self) -> FloatArray:
@@ -60,16 +58,75 @@ class TrajectoryProfile:
         """The last waypoint."""
         return self._points[-1]
 
-    def at(self, t: float) -> JointTargets:
-        """The interpolated positions at time ``t`` and the velocity of the segment there."""
-        times, points = self._times, self._points
-        if t >= self.duration or len(times) < 2:
-            return JointTargets(self.names, points[-1], np.zeros(len(self.names)))
-        index = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2))
-        span = times[index + 1] - times[index]
-        velocity = (points[index + 1] - points[index]) / span if span > 0 else np.zeros(len(self.names))
-        position = points[index] + velocity * (t - times[index])
-        return JointTargets(self.names, position, velocity)
+    def segment(self, t: float) -> int:
+        """The index of the segment that holds time ``t``; ``-1`` once the trajectory is over."""
+        if t >= self.duration or len(self._times) < 2:
+            return -1
+        return min(max(bisect.bisect_right(self._times, t) - 1, 0), len(self._times) - 2)
+
+    def at(self, t: float, segment: int) -> tuple[list[float], list[float]]:
+        """The positions at time ``t`` and the velocities of ``segment``, which holds ``t``."""
+        if segment < 0:
+            return self._points[-1].tolist(), [0.0] * len(self.names)
+        velocity = self._velocities[segment]
+        return (self._points[segment] + velocity * (t - self._times[segment])).tolist(), velocity.tolist()
+
+
+class TrajectoryDrive:
+    """Sets the drive targets of a trajectory's joints, and of the joints coupled
+    to them, to where the trajectory is at a given time; a gripper joint with a
+    stop is not driven closer than its stop."""
+
+    def __init__(
+        self,
+        profile: TrajectoryProfile,
+        joints: list[physx.PhysxArticulationJoint],
+        followers: list[_Follower],
+        stops: list[_Stop],
+    ) -> None:
+        self._profile = profile
+        self._joints = joints
+        self._followers = followers
+        self._stops = stops
+        self._segment: int | None = None
+
+    def __call__(self, t: float) -> None:
+        """Drive towards the trajectory's positions at ``t`` (its end after it is over)."""
+        segment = self._profile.segment(t)
+        positions, velocities = self._profile.at(t, segment)
+        for stop in self._stops:
+            if (positions[stop.index] - stop.position) * stop.opening < 0:
+                positions[stop.index], velocities[stop.index] = stop.position, 0.0
+        for joint, position in zip(self._joints, positions, strict=True):
+            joint.set_drive_target(position)
+        for follower in self._followers:
+            follower.joint.set_drive_target(follower.multiplier * positions[follower.leader] + follower.offset)
+        if segment != self._segment:
+            self._segment = segment
+            for joint, velocity in zip(self._joints, velocities, strict=True):
+                joint.set_drive_velocity_target(velocity)
+            for follower in self._followers:
+                follower.joint.set_drive_velocity_target(follower.multiplier * velocities[follower.leader])
+
+
+@dataclass(frozen=True)
+class _Stop:
+    """How far a trajectory's gripper joint (its index) may close: to ``position``,
+    ``opening`` being the sign of the direction in which the gripper opens."""
+
+    index: int
+    position: float
+    opening: float
+
+
+@dataclass(frozen=True)
+class _Follower:
+    """A coupled joint, its leader's index in a trajectory, and the coupling."""
+
+    joint: physx.PhysxArticulationJoint
+    leader: int
+    multiplier: float
+    offset: float
 
 
 def check_robot(model: RobotModel, spec: RobotSpec) -> None:
@@ -136,6 +193,13 @@ class ArmControl:
                 joint.set_drive_property(_GRIPPER_STIFFNESS, _GRIPPER_DAMPING, params.gripper_force, "force")
             else:
                 joint.set_drive_property(params.arm_stiffness, params.arm_damping, 1.0e6, "force")
+        self._moving_tools = [arm.tool_link for arm in spec.arms if set(arm.joints) <= self._joints.keys()]
+        self._opening = {
+            name: float(np.sign(arm.gripper_open - arm.gripper_closed))
+            for arm in spec.arms
+            for name in arm.gripper_joints
+        }
+        self._stops: dict[str, float] = {}
         self._attachment: physx.PhysxDriveComponent | None = None
 
     def reset(self, positions: Mapping[str, float]) -> None:
@@ -157,16 +221,20 @@ class ArmControl:
         given = set(names)
         return next((arm for arm in self.spec.arms if set(arm.joints) <= given), None)
 
-    def drive(self, targets: JointTargets) -> None:
-        """Set the drive targets of the named joints."""
-        for name, position, velocity in zip(targets.names, targets.positions, targets.velocities, strict=True):
-            joint = self._joints[name]
-            joint.set_drive_target(float(position))
-            joint.set_drive_velocity_target(float(velocity))
-            for mimic in self._mimics.get(name, ()):
-                follower = self._joints[mimic.joint]
-                follower.set_drive_target(float(mimic.multiplier * position + mimic.offset))
-                follower.set_drive_velocity_target(float(mimic.multiplier * velocity))
+    def drive(self, profile: TrajectoryProfile) -> TrajectoryDrive:
+        """What drives the joints along ``profile`` (all of them must be moving joints)."""
+        followers = [
+            _Follower(self._joints[mimic.joint], index, mimic.multiplier, mimic.offset)
+            for index, name in enumerate(profile.names)
+            for mimic in self._mimics.get(name, ())
+        ]
+        stops = [
+            _Stop(index, self._stops[name], opening)
+            for index, name in enumerate(profile.names)
+            if name in self._stops
+            for opening in [self._opening[name]]
+        ]
+        return TrajectoryDrive(profile, [self._joints[name] for name in profile.names], followers, stops)
 
     def positions(self, names: tuple[str, ...]) -> FloatArray:
         """The current positions of the named joints."""
@@ -174,8 +242,10 @@ class ArmControl:
         return np.array([qpos[self._index[n]] for n in names], dtype=np.float64)
 
     def set_gripper(self, arm: ArmSpec, closed: bool) -> None:
-        """Drive the arm's gripper joints to closed (force-limited) or open."""
+        """Drive the arm's gripper joints to closed (force-limited) or open (which lifts their stops)."""
         target = arm.gripper_closed if closed else arm.gripper_open
+        if not closed:
+            self.lift_stops(arm)
         for name in arm.gripper_joints:
             self._joints[name].set_drive_target(float(target))
             self._joints[name].set_drive_velocity_target(0.0)
@@ -184,9 +254,24 @@ class ArmControl:
         """The tool link's pose in the world."""
         return self.robot.pose(arm.tool_link)
 
+    def tool_positions(self) -> list[FloatArray]:
+        """The position in the world of the tool link of every arm that can move (is not welded)."""
+        return self.robot.positions(self._moving_tools)
+
+    def lift_stops(self, arm: ArmSpec) -> None:
+        """Let the arm's gripper joints close freely again."""
+        for name in arm.gripper_joints:
+            self._stops.pop(name, None)
+
     def attach(self, arm: ArmSpec, body: physx.PhysxRigidDynamicComponent) -> sapien.Pose:
-        """Hold ``body`` where it is relative to the tool with a stiff 6-D spring;
-        returns the object's pose in the tool frame."""
+        """Hold ``body`` where it is relative to the tool with a stiff 6-D spring,
+        and stop the arm's fingers where they are (the spring holds the object, so
+        they need not squeeze it until the gripper opens past them); returns the
+        object's pose in the tool frame."""
+        for name, position in zip(arm.gripper_joints, self.positions(arm.gripper_joints), strict=True):
+            self._stops[name] = float(position)
+            self._joints[name].set_drive_target(float(position))
+            self._joints[name].set_drive_velocity_target(0.0)
         link, offset = self.robot.frames[arm.tool_link]
         in_tool = self.tool_pose(arm).inv() * body.entity_pose
         drive = physx.PhysxDriveComponent(body)

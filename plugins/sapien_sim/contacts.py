@@ -44,6 +44,10 @@ class ContactWatch:
         self._world = world
         self._distance = distance
         self._static = static_names
+        self._dynamic = frozenset(world.bodies.values())
+        self.robot_near_object = False
+        """Whether, at the last look, a robot link was within contact offset of a
+        movable object other than the one in the gripper (PhysX pairs them there)."""
 
     def touching(self, name: str) -> set[str]:
         """The names of every body (every robot link) in contact with the body ``name`` now."""
@@ -55,21 +59,28 @@ class ContactWatch:
                 found.add(self._name(contact, 1 if a is body else 0))
         return found
 
-    def unplanned(self, rules: ContactRules) -> Contact | None:
-        """The deepest contact that ``rules`` do not allow, if any."""
+    def unplanned(self, rules: ContactRules, gripped: str | None) -> Contact | None:
+        """The deepest contact that ``rules`` do not allow, if any; also notes
+        whether the robot is near a movable object other than ``gripped``."""
         world = self._world
         robot = world.robot_links
         held = world.component(rules.held) if rules.held is not None else None
+        in_hand = world.component(gripped) if gripped is not None else None
         worst: Contact | None = None
+        self.robot_near_object = False
         for contact in world.scene.get_contacts():
             a, b = contact.bodies
-            if (a in robot) == (b in robot) and held is not a and held is not b:
-                continue
-            name_a, name_b = self._name(contact, 0), self._name(contact, 1)
-            if rules.permits(name_a, name_b) or self._mounted_on_static(contact, name_a, name_b):
+            a_robot, b_robot = a in robot, b in robot
+            if a_robot != b_robot:
+                other = b if a_robot else a
+                self.robot_near_object |= other in self._dynamic and other is not in_hand
+            elif held is not a and held is not b:
                 continue
             separation = min(p.separation for p in contact.points)
             if separation >= self._distance:
+                continue
+            name_a, name_b = self._name(contact, 0), self._name(contact, 1)
+            if rules.permits(name_a, name_b) or self._mounted_on_static(contact, name_a, name_b):
                 continue
             if worst is None or -separation > worst.depth:
                 worst = Contact(name_a, name_b, max(0.0, -float(separation)))

@@ -33,6 +33,7 @@ import sapien
 from tampkit_plugins.sapien_sim.arm_control import ArmControl, TrajectoryProfile
 from tampkit_plugins.sapien_sim.checks import pose_problems
 from tampkit_plugins.sapien_sim.contacts import ContactRules, ContactWatch
+from tampkit_plugins.sapien_sim.pace import Pace
 from tampkit_plugins.sapien_sim.params import SapienParams
 from tampkit_plugins.sapien_sim.tracks import TrackRecorder
 from tampkit_plugins.sapien_sim.world import World, to_sapien
@@ -46,7 +47,6 @@ TIMEOUT = "timeout"
 """The reason of the failure returned when the deadline passes."""
 
 _DEADLINE_EVERY = 64
-_REST_EVERY = 8
 _NO_CONTACTS = ContactRules(None, frozenset())
 
 
@@ -90,9 +90,11 @@ class Execution:
         )
         self.watch = ContactWatch(world, params.contact_distance, static)
         self.recorder = TrackRecorder(world, fixed)
+        self.pace = Pace(world, params, control.tool_positions if control is not None else list)
         self.time = 0.0
         self.ticks = 0
-        self.track_every = max(1, round(params.track_interval / params.timestep))
+        self._next_sample = params.track_interval
+        self._next_look = params.contact_interval
         self.held: _Held | None = None
         self.step_index = 0
         self.action = "start"
@@ -204,7 +206,9 @@ class Execution:
             failure = self._advance(self.params.gripper_seconds, rules)
             if failure is not None:
                 return failure
-        return self._follow(profile, rules) or self._settle(rules)
+        failure = self._follow(profile, rules)
+        self.control.lift_stops(arm)
+        return failure or self._settle(rules)
 
     # --- physics ---------------------------------------------------------------------
 
@@ -231,10 +235,8 @@ class Execution:
                 f"the trajectory of {self.action} starts {gap:.3f} away from where the arm is",
                 gap=gap,
             )
-        start = self.time
-        failure = self._advance(
-            profile.duration + self.params.hold_seconds, rules, lambda: control.drive(profile.at(self.time - start))
-        )
+        start, drive = self.time, control.drive(profile)
+        failure = self._advance(profile.duration + self.params.hold_seconds, rules, lambda end: drive(end - start))
         if failure is not None:
             return failure
         errors = np.abs(control.positions(arm_names) - profile.end[arm_joints])
@@ -254,33 +256,42 @@ class Execution:
         return self._advance(
             self.params.settle_max_seconds,
             rules,
-            until=lambda: self.time - start >= self.params.settle_min_seconds and self._at_rest(),
-        )
-
-    def _at_rest(self) -> bool:
-        limit = self.params.rest_speed
-        return all(
-            body.kinematic or float(np.linalg.norm(body.linear_velocity)) < limit for body in self.world.bodies.values()
+            until=lambda: self.pace.quiet and self.time - start >= self.params.settle_min_seconds,
         )
 
     def _advance(
         self,
         seconds: float,
         rules: ContactRules,
-        before_step: Callable[[], None] | None = None,
+        before_step: Callable[[float], None] | None = None,
         until: Callable[[], bool] | None = None,
     ) -> Failure | None:
-        """Step the physics for ``seconds`` (or until ``until`` holds), watching contacts."""
-        steps = max(1, round(seconds / self.params.timestep))
-        for count in range(steps):
+        """Step the physics for ``seconds`` (or until ``until`` holds), watching contacts;
+        ``before_step`` gets the time at which each step will end."""
+        end = self.time + max(seconds, self.params.timestep)
+        while end - self.time > self.params.timestep / 2:
+            held = self.held.name if self.held else None
+            step = min(self.pace.step(self.time, held, self.watch.robot_near_object), end - self.time)
             if before_step is not None:
-                before_step()
-            self.world.step(self.params.timestep)
+                before_step(self.time + step)
+            self.world.step(step)
             self.ticks += 1
-            self.time += self.params.timestep
-            if self.ticks % self.track_every == 0:
-                self.recorder.sample(self.time)
-            contact = self.watch.unplanned(rules) if self.ticks % self.params.contact_every == 0 else None
+            self.time += step
+            failure = self._after_step(rules)
+            if failure is not None:
+                return failure
+            if until is not None and until():
+                return None
+        return None
+
+    def _after_step(self, rules: ContactRules) -> Failure | None:
+        """Sample the tracks and look for unplanned contacts when they are due; check the deadline."""
+        if self.time >= self._next_sample:
+            self.recorder.sample(self.time)
+            self._next_sample = self.time + self.params.track_interval
+        if self.time >= self._next_look:
+            self._next_look = self.time + self.params.contact_interval
+            contact = self.watch.unplanned(rules, self.held.name if self.held else None)
             if contact is not None:
                 return self._fail(
                     "unplanned_contact",
@@ -288,10 +299,8 @@ class Execution:
                     bodies=[contact.first, contact.second],
                     depth=contact.depth,
                 )
-            if self.ticks % _DEADLINE_EVERY == 0 and self.deadline.expired:
-                return self._fail(TIMEOUT, f"the deadline passed while simulating {self.action}")
-            if until is not None and count % _REST_EVERY == 0 and until():
-                return None
+        if self.ticks % _DEADLINE_EVERY == 0 and self.deadline.expired:
+            return self._fail(TIMEOUT, f"the deadline passed while simulating {self.action}")
         return None
 
     # --- outcome ---------------------------------------------------------------------

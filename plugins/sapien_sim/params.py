@@ -9,9 +9,18 @@ from dataclasses import dataclass
 class SapienParams:
     """How the plan is simulated and how strictly its outcome is judged.
 
-    Physics: ``timestep`` is one PhysX step; ``solver_position_iterations``
+    Physics: a PhysX step is ``timestep`` long while an object not held
+    moves by itself (falls, slides, tips, nests, is pushed), the robot is
+    within contact offset of one, or a hand is (or at its speed may soon be)
+    within ``near_distance`` of one; it is ``robot_timestep`` long while only
+    the robot and what it holds move in free space (see
+    :mod:`tampkit_plugins.sapien_sim.pace`). ``solver_position_iterations``
     and ``solver_velocity_iterations`` set the contact solver's effort per
-    step; ``friction`` is the static and dynamic friction of every surface.
+    step for the objects (and for the robot while it holds or touches one);
+    ``robot_solver_position_iterations`` and
+    ``robot_solver_velocity_iterations`` for the robot on its own, whose
+    stiff drives need little. ``friction`` is the static and dynamic
+    friction of every surface.
 
     Robot: arm joints follow the trajectories through PD drives
     (``arm_stiffness``, ``arm_damping``) with gravity compensated; gripper
@@ -19,7 +28,8 @@ class SapienParams:
     ``gripper_seconds``. ``grasp`` is ``attach`` (the default: after the
     fingers close, a stiff 6-D spring also joins the cup to the tool until
     the gripper opens, so the release still lets the cup settle under
-    physics) or ``friction`` (the fingers' friction alone holds the cup).
+    physics; the fingers then stay where they closed rather than squeeze
+    on) or ``friction`` (the fingers' friction alone holds the cup).
     Friction alone lets cups slip several centimetres under fast moves
     such as the ompl planner's, which makes fingers hit lower cups when
     nesting (see benchmarks/bench_simulation.py, setting
@@ -37,18 +47,23 @@ class SapienParams:
     when its up axis leans more than ``max_tilt`` radians from the planned
     one, and fell when it ends more than ``fall_drop`` below its planned
     height. Contacts count when the bodies are closer than
-    ``contact_distance``; they are looked at every ``contact_every``
-    steps. Releases and the start settle for ``settle_min_seconds`` to
-    ``settle_max_seconds``, until every object is slower than
-    ``rest_speed`` (m/s). Tracks sample every ``track_interval`` seconds;
+    ``contact_distance``; they are looked at after every step that ends
+    ``contact_interval`` seconds or more after the last look. Releases and
+    the start settle for ``settle_min_seconds`` to ``settle_max_seconds``,
+    until no point of any object moves faster than ``rest_speed`` (m/s).
+    Tracks sample every ``track_interval`` seconds;
     ``hold_seconds`` lets the arm converge at the end of each trajectory,
     and the arm's final joints must be within ``joint_tolerance`` radians
     (or metres) of the trajectory's end.
     """
 
-    timestep: float = 1.0 / 240.0
+    timestep: float = 1.0 / 120.0
+    robot_timestep: float = 1.0 / 30.0
+    near_distance: float = 0.01
     solver_position_iterations: int = 16
     solver_velocity_iterations: int = 2
+    robot_solver_position_iterations: int = 4
+    robot_solver_velocity_iterations: int = 1
     friction: float = 0.8
     arm_stiffness: float = 1.0e5
     arm_damping: float = 2.0e3
@@ -62,7 +77,7 @@ class SapienParams:
     max_tilt: float = 0.35
     fall_drop: float = 0.03
     contact_distance: float = 0.001
-    contact_every: int = 2
+    contact_interval: float = 1.0 / 120.0
     settle_min_seconds: float = 0.5
     settle_max_seconds: float = 2.0
     rest_speed: float = 0.005

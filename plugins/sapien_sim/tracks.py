@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from tampkit_plugins.sapien_sim.world import World, from_sapien
+from tampkit_plugins.sapien_sim.world import World
 
 from tampkit.components import ObjectTrack
 from tampkit.model import GeometricState, Pose
@@ -16,14 +16,23 @@ class TrackRecorder:
         self._fixed = {name: pose for name, pose in fixed.poses.items() if name not in world.bodies}
         self._times: list[float] = []
         self._poses: dict[str, list[Pose]] = {name: [] for name in world.bodies}
+        self._raw: dict[str, tuple[list[float], list[float]]] = {}
 
     def sample(self, time: float) -> None:
-        """Record the poses at ``time`` (once per instant)."""
+        """Record the poses at ``time`` (once per instant); a body that has not
+        moved keeps the same :class:`Pose` object."""
         if self._times and time <= self._times[-1]:
             return
         self._times.append(time)
         for name, body in self._world.bodies.items():
-            self._poses[name].append(from_sapien(body.entity_pose))
+            pose = body.entity_pose
+            raw = (pose.p.tolist(), pose.q.tolist())
+            poses = self._poses[name]
+            if raw != self._raw.get(name):
+                self._raw[name] = raw
+                poses.append(Pose(tuple(raw[0]), tuple(raw[1])))
+            else:
+                poses.append(poses[-1])
 
     def tracks(self) -> dict[str, ObjectTrack]:
         """One track per object, all on the same times."""

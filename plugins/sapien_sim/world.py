@@ -53,6 +53,8 @@ class World:
     shape_names: dict[physx.PhysxCollisionShape, str]
     mounted: frozenset[physx.PhysxCollisionShape]
     """Robot shapes rigidly fixed to the world by the URDF (the root link and what its fixed joints hold)."""
+    reach: dict[str, float]
+    """For each dynamic body, how far its farthest point may be from its frame (the centre of its bottom)."""
 
     def __post_init__(self) -> None:
         self._components = {name: component for component, name in self.names.items()}
@@ -129,6 +131,7 @@ def build_world(
         ground.find_component_by_type(physx.PhysxRigidStaticComponent): GROUND
     }
     bodies: dict[str, physx.PhysxRigidDynamicComponent] = {}
+    reach: dict[str, float] = {}
     for obj in scene_spec.objects:
         parts = object_parts(obj, walls=params.cup_walls, wall=params.cup_wall, nest_offset=params.nest_offset)
         builder = scene.create_actor_builder()
@@ -139,14 +142,16 @@ def build_world(
         names[component] = obj.name
         if obj.movable:
             bodies[obj.name] = component
+            reach[obj.name] = math.hypot(obj.size[0] / 2, obj.size[1] / 2, obj.size[2])
     robot = None
     links: list[physx.PhysxArticulationLinkComponent] = []
     shape_names: dict[physx.PhysxCollisionShape, str] = {}
     mounted: set[physx.PhysxCollisionShape] = set()
     if robot_spec is not None:
         model = robot_model(robot_spec.urdf)
-        robot = model.build(scene, locked or {})
-        robot.articulation.set_root_pose(to_sapien(robot_spec.base))
+        robot = model.build(scene, locked or {}, to_sapien(robot_spec.base))
+        robot.articulation.set_solver_position_iterations(params.robot_solver_position_iterations)
+        robot.articulation.set_solver_velocity_iterations(params.robot_solver_velocity_iterations)
         links = list(robot.articulation.links)
         for link in links:
             link.disable_gravity = True
@@ -155,4 +160,4 @@ def build_world(
             shape_names[shape] = f"{robot_spec.name}/{link_name}"
             if link_name in model.mounted:
                 mounted.add(shape)
-    return World(scene, bodies, robot, names, frozenset(links), shape_names, frozenset(mounted))
+    return World(scene, bodies, robot, names, frozenset(links), shape_names, frozenset(mounted), reach)
