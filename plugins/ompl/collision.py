@@ -1,13 +1,14 @@
 """Collision checking of one arm against itself, the scene and the object in its hand.
 
-Three phases, each for a whole batch of configurations at once: a numpy
-broad phase tests each robot shape's bounding sphere against every
-obstacle's oriented box and against the other shapes' spheres; a separating
-axis test of oriented boxes (exact for boxes, enclosing for cylinders,
-spheres and meshes) rules out most of what remains; python-fcl then decides
-only the pairs left, updating only the transform of the shape it is about to
-test. The robot's shapes and the pairs to check are built once per
-:class:`ArmKinematics` and shared by every checker of that arm.
+Three phases, each for a whole batch of configurations at once: numpy tests
+each moving shape's bounding sphere against the fixed bodies (the obstacles
+and the links the arm does not move: their spheres, then their oriented boxes)
+and against the other moving shapes' spheres; where more than a few pairs are
+left, a separating-axis test of oriented boxes (enclosing cylinders, spheres
+and meshes) rules out most of them; python-fcl then decides the pairs left,
+updating only the transform of the shape it is about to test. The robot's
+shapes and the pairs to check are built once per :class:`ArmKinematics` and
+shared by every checker of that arm.
 """
 
 from __future__ import annotations
@@ -144,22 +145,15 @@ def _boxes_overlap(
     centre_b: FloatArray,
     half_b: FloatArray,
 ) -> np.ndarray:
-    """Whether each pair (K) of oriented boxes overlaps: no separating axis among the
-    15 of two boxes (rotations (K, 3, 3), centres and half extents (K, 3))."""
+    """Whether each pair (K) of oriented boxes may overlap: no separating axis among the
+    6 face normals of the two boxes (rotations (K, 3, 3), centres and half extents (K, 3)).
+    The 9 edge-edge axes, which would make the test exact, rarely separate what the faces
+    do not, and cost more than the python-fcl checks they would save."""
     r = np.swapaxes(rotation_a, 1, 2) @ rotation_b
     t = np.einsum("kji,kj->ki", rotation_a, centre_b - centre_a)
     absolute = np.abs(r) + 1e-9
     apart = np.any(np.abs(t) > half_a + np.einsum("kij,kj->ki", absolute, half_b), axis=1)
     apart |= np.any(np.abs(np.einsum("ki,kij->kj", t, r)) > np.einsum("ki,kij->kj", half_a, absolute) + half_b, axis=1)
-    i1, i2 = [1, 2, 0], [2, 0, 1]
-    lever = np.abs(t[:, i2, None] * r[:, i1, :] - t[:, i1, None] * r[:, i2, :])
-    reach = (
-        half_a[:, i1, None] * absolute[:, i2, :]
-        + half_a[:, i2, None] * absolute[:, i1, :]
-        + half_b[:, None, i1] * absolute[:, :, i2]
-        + half_b[:, None, i2] * absolute[:, :, i1]
-    )
-    apart |= np.any(lever > reach, axis=(1, 2))
     return ~apart
 
 
@@ -279,6 +273,7 @@ class CollisionChecker:
             pairs += [(i, last) for i, name in enumerate(shapes.names[:-1]) if name not in held.touching_links]
             static_pairs += [(last, k) for k in range(len(self._static.names))]
         self._shapes = shapes
+        self._off_centre = bool(np.any(shapes.box_centre))  # only meshes' boxes are off their origin
         self._radius_squared = shapes.radius**2
         pairs_array = np.array(pairs, dtype=int).reshape(-1, 2)
         self._pair_first, self._pair_second = pairs_array[:, 0], pairs_array[:, 1]
@@ -297,7 +292,6 @@ class CollisionChecker:
         self._fixed_half = np.concatenate(
             [np.array([o.half_extents for o in self.obstacles]).reshape(-1, 3), static.half]
         )
-        self._fixed_radius = np.linalg.norm(self._fixed_half, axis=1)
         self._fixed_squared = np.sum(self._fixed_centre**2, axis=1)
         count = len(self.obstacles)
         self._fixed_mask = np.zeros((len(shapes.names), count + len(static.names)), dtype=bool)
@@ -307,6 +301,9 @@ class CollisionChecker:
             self._fixed_mask[-1, :count] = [o.name not in ignored for o in self.obstacles]
         for i, k in static_pairs:
             self._fixed_mask[i, count + k] = True
+        # A shape's sphere and a fixed box's sphere overlap below this squared distance; never where masked.
+        reach = shapes.radius[:, None] + np.linalg.norm(self._fixed_half, axis=1)
+        self._fixed_reach = np.where(self._fixed_mask, reach * reach, -np.inf)
 
     def with_obstacles(self, obstacles: Iterable[Obstacle]) -> CollisionChecker:
         """The same arm, held object and exclusions among other obstacles."""
@@ -316,20 +313,22 @@ class CollisionChecker:
         """Each shape's world transform (N, S, 4, 4) and its box's centre (N, S, 3)."""
         frames = self.kinematics.forward(q)
         transforms = frames[:, self._shapes.links] @ self._shapes.local
-        centres = np.einsum("nsij,sj->nsi", transforms[:, :, :3, :3], self._shapes.box_centre) + transforms[:, :, :3, 3]
+        centres = transforms[:, :, :3, 3]
+        if self._off_centre:
+            centres = np.einsum("nsij,sj->nsi", transforms[:, :, :3, :3], self._shapes.box_centre) + centres
         return transforms, centres
 
     def _suspects(
         self, transforms: FloatArray, centres: FloatArray, candidates: np.ndarray
     ) -> tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]]:
         """The pairs that the spheres and the boxes cannot rule out among the ``candidates``
-        states: (state, shape, fixed body) and (state, shape, shape) indices."""
+        states (the boxes are not tested when :data:`FEW_SUSPECTS` pairs or fewer are
+        left): (state, shape, fixed body) and (state, shape, shape) indices."""
         shapes = self._shapes
-        near = centres[candidates]
+        near = centres if len(candidates) == len(centres) else centres[candidates]
         # Spheres against the fixed boxes' spheres, then against the boxes themselves.
         squared = np.sum(near * near, axis=2)[..., None] - 2.0 * near @ self._fixed_centre.T + self._fixed_squared
-        reach = shapes.radius[:, None] + self._fixed_radius
-        fixed_state, fixed_shape, fixed = np.nonzero((squared < reach * reach) & self._fixed_mask)
+        fixed_state, fixed_shape, fixed = np.nonzero(squared < self._fixed_reach)
         offset = near[fixed_state, fixed_shape] - self._fixed_centre[fixed]
         local = np.einsum("kji,kj->ki", self._fixed_rotation[fixed], offset)
         outside = np.maximum(np.abs(local) - self._fixed_half[fixed], 0.0)
@@ -340,6 +339,8 @@ class CollisionChecker:
         pair_state, pair = np.nonzero(gap < self._pair_reach_squared)
         fixed_state, pair_state = candidates[fixed_state], candidates[pair_state]
         first, second = first[pair], second[pair]
+        if len(fixed) + len(pair) <= FEW_SUSPECTS:
+            return (fixed_state, fixed_shape, fixed), (pair_state, first, second)
         state, shape = np.concatenate([fixed_state, pair_state]), np.concatenate([fixed_shape, first])
         rotations = transforms[:, :, :3, :3]
         overlap = _boxes_overlap(
@@ -424,6 +425,9 @@ class CollisionChecker:
 
 
 _REQUEST = fcl.CollisionRequest()
+
+FEW_SUSPECTS = 4
+"""Up to how many pairs left by the spheres go to python-fcl without the boxes' test (which costs more)."""
 
 COARSE_STRIDE = 6
 """Every how many states of a long segment the first, coarse check takes."""
