@@ -70,3 +70,9 @@ def test_through_the_worker_as_a_run_uses_it() -> None:
     remote, _ = every_plan(planner, problem(2))
     local, _ = every_plan(SymkPlanner(params), problem(2))
     assert remote == local and len(remote) == 3
+
+
+def test_the_same_problem_gives_the_same_plans() -> None:
+    """SymK orders plans of equal cost differently from run to run; the planner does not."""
+    runs = {tuple(every_plan(SymkPlanner(SymkParams(number_of_plans=4)), problem(2))[0]) for _ in range(3)}
+    assert len(runs) == 1

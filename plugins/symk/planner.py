@@ -26,19 +26,21 @@ SYMK = Toolchain("SymK", "up_symk", ("symk", "builds", "release", "bin"), "trans
 
 @dataclass
 class Enumeration:
-    """The plans one SymK run found for a problem (checked as they are
-    needed), and how the run ended."""
+    """What one SymK run for up to ``wanted`` plans of a problem gave: how it
+    ended, how many plans it ``found``, and the plans to use (``raw``, checked
+    as they are needed)."""
 
     wanted: int
-    outcome: Outcome = Outcome.ERROR
-    log: str = ""
-    raw: tuple[tuple[Step, ...], ...] = ()
+    outcome: Outcome
+    log: str
+    found: int
+    raw: tuple[tuple[Step, ...], ...]
     plans: dict[int, SymbolicPlan | None] = field(default_factory=dict)
 
     @property
     def complete(self) -> bool:
         """Whether SymK found fewer plans than asked for: then there are no more."""
-        return len(self.raw) < self.wanted
+        return self.found < self.wanted
 
 
 class SymkPlanner(UnifiedPlanner):
@@ -74,7 +76,12 @@ class SymkPlanner(UnifiedPlanner):
             self._enumerations[key] = enumeration
 
     def _enumerate(self, task: Task, wanted: int, seconds: float) -> Enumeration:
-        """One SymK run for up to ``wanted`` plans (on the problem without its patterns)."""
+        """One SymK run for up to ``wanted`` plans (on the problem without its
+        patterns). SymK's order among plans of equal cost varies from run to
+        run, and so, when it stops at ``wanted``, does which of the dearest
+        plans it found: the plans are sorted by cost and action multiset, and
+        the dearest cost is left to a larger run unless this one found every
+        plan or is the largest allowed."""
         plain = Task(task.frame, task.initial, (), task.plans_so_far)
         domain = self.domain_text(plain)
         result = solve(
@@ -86,7 +93,16 @@ class SymkPlanner(UnifiedPlanner):
             memory_limit_mb=self.params.memory_limit_mb,
             seconds=seconds,
         )
-        return Enumeration(wanted, result.outcome, result.log, result.plans)
+        plans = sorted(result.plans, key=lambda steps: (self._cost(steps), sorted(steps), steps))
+        usable = plans
+        if len(plans) >= wanted and wanted < self.symk_params.max_plans:
+            dearest = self._cost(plans[-1])
+            usable = [p for p in plans if self._cost(p) < dearest]
+        return Enumeration(wanted, result.outcome, result.log, len(plans), tuple(usable))
+
+    def _cost(self, steps: tuple[Step, ...]) -> int:
+        """What ``steps`` cost (the action costs SymK minimises)."""
+        return sum(self.params.action_costs.get(name, 1) for name, _ in steps)
 
     def _next(self, task: Task, enumeration: Enumeration) -> SymbolicPlan | None:
         """The first enumerated plan that ends outside every pattern."""
