@@ -1,24 +1,28 @@
 """Benchmark of the ``ompl`` motion planner on the tray scenes with the KUKA and with Justin.
 
-Compares, in the same run:
+Compares, in the same run, the plugin's way against the previous one where there is one:
 
-* full-arm validity checks per second: the plugin's batched two-phase checker
-  against a naive python-fcl check that updates every shape's transform and
-  tests every pair, one configuration at a time (the answers must agree);
-* the median solve per free motion (OMPL call, or direct connection) for
-  RRTConnect against RRT;
-* a whole 4-cup plan (tray_a) end to end;
-* for Justin (``arm: auto``, two 7-DOF arms), the median solve per free motion
-  with RRTConnect and the whole 4-cup plan of tray_a.
+* full-arm validity checks per second: the batched checker (spheres, boxes, then
+  python-fcl) against a naive python-fcl check that updates every shape's
+  transform and tests every pair, one configuration at a time (the answers must agree);
+* IK per tool target on the tray scenes' grasps and places: the closed form
+  (every solution; for Justin's 7-DOF arms, for several values of the third joint)
+  against the damped-least-squares solver from six seeds that the planner used before;
+* building the planner: the first build of the process (reading the URDF) against
+  later ones (the robot's kinematics, IK solver and collision shapes cached);
+* the median solve per free motion for RRTConnect against RRT (direct and via-point
+  motions included, as the planner sees them);
+* a whole 4-cup plan of tray_a per robot, and per placed cup.
 
-Targets (issue 6): >= 20,000 checks/s, <= 50 ms median per motion, <= 3 s per
-4-cup plan. The last line of output is JSON.
+Targets (issue 8): >= 20,000 checks/s; per placed cup <= 0.03 s with the KUKA and
+<= 0.06 s with Justin. The last line of output is JSON.
 
     .venv/bin/python benchmarks/bench_motion.py
 """
 
 from __future__ import annotations
 
+import importlib
 import json
 import statistics
 import sys
@@ -30,13 +34,17 @@ import fcl
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "data"))
-from motion_plans import load, tray_plan
+from motion_plans import TRAY_PLACES, TRAY_TOP, load, tray_plan
 from tampkit_plugins.ompl import build
 from tampkit_plugins.ompl.collision import CollisionChecker, adjacent_pairs, scene_obstacles
+from tampkit_plugins.ompl.grasps import top_grasps
+from tampkit_plugins.ompl.ik import solve_ik
 from tampkit_plugins.ompl.params import OmplParams
 from tampkit_plugins.ompl.planning import JointSpacePlanner
+from tampkit_plugins.ompl.transforms import pose_matrix
 
 from tampkit.components import ComponentContext, MotionRequest, StageStatus
+from tampkit.model import Pose
 
 
 class NaiveChecker:
@@ -125,6 +133,56 @@ def validity_rates(samples: int = 20000) -> dict[str, float]:
     }
 
 
+def _best_of(repeats: int, run: object) -> float:
+    """The shortest of ``repeats`` timings of ``run()`` (seconds)."""
+    timings = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        run()  # type: ignore[operator]
+        timings.append(time.perf_counter() - started)
+    return min(timings)
+
+
+def ik_comparison(robot_name: str, repeats: int = 5) -> dict[str, float]:
+    """Milliseconds per tool target and the fraction of targets reached, closed form against
+    the numeric solver from six seeds (the reference, home and four random ones), on top
+    grasps of every cup where it stands and at the tray's places."""
+    scene, robot = load("tray_a", robot_name)
+    arm = build(ComponentContext(asdict(OmplParams()), scene, robot, 0)).arms[0]
+    cup = scene.movable[0]
+    places = [scene.initial[c.name] for c in scene.movable] + [Pose((x, y, TRAY_TOP)) for x, y in TRAY_PLACES]
+    grasps = top_grasps(cup, [0.0, 90.0, 45.0, 135.0], 0.03)
+    targets = np.array([pose_matrix(p) @ g.tool_in_object for p in places for g in grasps])
+    kinematics, home = arm.open, arm.home
+    rng = np.random.default_rng(0)
+    seeds = np.vstack([home, home, rng.uniform(kinematics.lower, kinematics.upper, size=(4, len(home)))])
+    closed = arm.solver.candidates(targets, home, seeds)[1].any(axis=1)
+    numeric = solve_ik(kinematics, np.repeat(targets, len(seeds), axis=0), np.tile(seeds, (len(targets), 1)))[1]
+    per_target = 1000.0 / len(targets)
+    return {
+        "targets": len(targets),
+        "closed_form_ms_per_target": per_target
+        * _best_of(repeats, lambda: arm.solver.candidates(targets, home, seeds)),
+        "numeric_ms_per_target": per_target
+        * _best_of(
+            repeats,
+            lambda: solve_ik(kinematics, np.repeat(targets, len(seeds), axis=0), np.tile(seeds, (len(targets), 1))),
+        ),
+        "closed_form_reached": float(closed.mean()),
+        "numeric_reached": float(numeric.reshape(len(targets), -1).any(axis=1).mean()),
+    }
+
+
+def build_seconds(robot_name: str, repeats: int = 5) -> dict[str, float]:
+    """Seconds to build the planner: the first time in the process (imports done), and later
+    (cached)."""
+    for module in ("ompl.geometric", "yourdfpy"):
+        importlib.import_module(module)
+    scene, robot = load("tray_b", robot_name)
+    context = ComponentContext(asdict(OmplParams()), scene, robot, 0)
+    return {"first": _best_of(1, lambda: build(context)), "later": _best_of(repeats, lambda: build(context))}
+
+
 def motion_solves(planner_name: str, scene_name: str, robot_name: str = "kuka") -> tuple[list[float], str]:
     """Seconds per free motion of the tray plan (cups onto the tray) for one OMPL planner, and how the plan ended."""
     scene, robot = load(scene_name, robot_name)
@@ -145,41 +203,46 @@ def motion_solves(planner_name: str, scene_name: str, robot_name: str = "kuka") 
     return times, result.status.value if result.failure is None else result.failure.reason
 
 
-def whole_plan(robot_name: str = "kuka", repeats: int = 3) -> list[float]:
-    """Seconds to plan the 4-cup tray_a plan, once per seed."""
+def whole_plan(robot_name: str = "kuka", repeats: int = 3) -> tuple[list[float], list[float]]:
+    """Seconds (wall clock, and this process's CPU time: the machine may be shared) to plan
+    the 4-cup tray_a plan, once per seed."""
     scene, robot = load("tray_a", robot_name)
-    seconds = []
+    wall, cpu = [], []
     for seed in range(repeats):
         planner = build(ComponentContext(asdict(OmplParams()), scene, robot, seed))
-        started = time.perf_counter()
+        started, used = time.perf_counter(), time.process_time()
         result = planner.plan(MotionRequest(tray_plan(scene)))
-        seconds.append(time.perf_counter() - started)
+        wall.append(time.perf_counter() - started)
+        cpu.append(time.process_time() - used)
         assert result.status is StageStatus.OK, result.failure
-    return seconds
+    return wall, cpu
+
+
+def robot_figures(robot_name: str) -> dict[str, object]:
+    """IK, free motions and the 4-cup plan of one robot."""
+    figures: dict[str, object] = {"ik": ik_comparison(robot_name)}
+    for name in ("RRTConnect", "RRT"):
+        times, outcome = motion_solves(name, "tray_a", robot_name)
+        figures[name] = {
+            "plan": outcome,
+            "median_motion_s": statistics.median(times),
+            "max_motion_s": max(times),
+            "motions": len(times),
+        }
+    wall, cpu = whole_plan(robot_name)
+    figures["four_cup_plan_s"] = statistics.median(wall)
+    figures["four_cup_plan_s_max"] = max(wall)
+    figures["per_cup_s"] = statistics.median(wall) / 4
+    figures["per_cup_cpu_s"] = statistics.median(cpu) / 4
+    return figures
 
 
 def main() -> None:
-    figures: dict[str, object] = {"validity": validity_rates()}
-    for name in ("RRTConnect", "RRT"):
-        times, outcome = motion_solves(name, "tray_a")
-        figures[f"plan_{name}"] = outcome
-        figures[f"median_motion_s_{name}"] = statistics.median(times)
-        figures[f"max_motion_s_{name}"] = max(times)
-        figures[f"motions_{name}"] = len(times)
-    plans = whole_plan()
-    figures["four_cup_plan_s"] = statistics.median(plans)
-    figures["four_cup_plan_s_max"] = max(plans)
-    times, outcome = motion_solves("RRTConnect", "tray_a", "justin")
-    plans = whole_plan("justin")
-    figures["justin"] = {
-        "plan": outcome,
-        "median_motion_s": statistics.median(times),
-        "max_motion_s": max(times),
-        "motions": len(times),
-        "four_cup_plan_s": statistics.median(plans),
-        "four_cup_plan_s_max": max(plans),
-    }
-    figures["targets"] = {"checks_per_s": 20000, "median_motion_s": 0.05, "four_cup_plan_s": 3.0}
+    figures: dict[str, object] = {"build_s": {name: build_seconds(name) for name in ("kuka", "justin")}}
+    figures["validity"] = validity_rates()
+    for robot_name in ("kuka", "justin"):
+        figures[robot_name] = robot_figures(robot_name)
+    figures["targets"] = {"checks_per_s": 20000, "per_cup_s": {"kuka": 0.03, "justin": 0.06}}
     print(json.dumps(figures))
 
 
