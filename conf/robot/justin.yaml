@@ -3,27 +3,31 @@
 # arm when the nearer one cannot grasp and place it).
 #
 # Posture: the torso stays at its URDF rest, the working posture of robots/justin/justin.urdf
-# (lower torso leaning towards the table, chest 0.3 rad forward). The base stands 0.80 m behind
-# the tray's centre line, turned 0.5 rad towards the tray (quaternion w, x, y, z), so that the left
-# arm reaches from above, with a straight approach, every cup start of the tray scenes (y = 0.25,
-# x = -0.20 .. 0.19) and the tray; the right arm reaches the tray's near half and is the fallback.
-# Each home keeps its hand above the table's edge, clear of the tray and of the row of cups.
+# (torso2 = 0.15, torso3 = 0.25, torso4 = -0.40 rad: lower torso leaning 0.15 rad towards the
+# table, upper torso 0.40 rad, chest upright; shoulders 1.46 m above the floor). The base stands
+# square to the table, centred on the tray, its front 1 cm from the table's edge (x = -0.35), so
+# that the shoulders are 0.31 m behind that edge. From above (top grasp) with a straight approach
+# and lift, and 3 cm to spare in x and y, the left arm reaches every cup start of the tray scenes
+# (y = 0.25, x = -0.20 .. 0.19) and the tray but its far right corner, the right arm the tray but its
+# far left corner (tests/test_justin_model.py).
+# Each home keeps its hand beside the body above the table's edge (left: out past the row of cups,
+# right: beside the tray), clear of the tray, the cups and the other arm's reach.
 name: justin
 urdf: justin/justin.urdf
-base: {position: [-0.80, 0.0, 0.0], orientation: [0.9689124217, 0.0, 0.0, -0.2474039593]}
+base: {position: [-0.56, 0.0, 0.0], orientation: [1.0, 0.0, 0.0, 0.0]}
 arm: auto
 arms:
   left:
     joints: [left_arm1, left_arm2, left_arm3, left_arm4, left_arm5, left_arm6, left_arm7]
     tool_link: left_tool
-    home: [-1.73, 0.72, -1.03, -1.92, -1.89, 1.17, -0.06]
+    home: [0.35, -0.88, -1.83, 1.79, -0.44, 0.15, 1.81]
     gripper_joints: [left_finger_a, left_finger_b]
     gripper_open: 0.045
     gripper_closed: 0.0
   right:
     joints: [right_arm1, right_arm2, right_arm3, right_arm4, right_arm5, right_arm6, right_arm7]
     tool_link: right_tool
-    home: [0.52, 0.72, -0.76, 1.94, -1.58, 1.28, 0.88]
+    home: [1.27, -1.41, 0.74, -1.77, -1.07, 1.24, 0.51]
     gripper_joints: [right_finger_a, right_finger_b]
     gripper_open: 0.045
     gripper_closed: 0.0
