@@ -9,17 +9,20 @@ from dataclasses import asdict
 
 import numpy as np
 import pytest
+import sapien
+import sapien.physx as physx
 from data import kuka_plans, motion_plans
 from tampkit_plugins.ompl import build as build_motion_planner
 from tampkit_plugins.ompl.params import OmplParams
 from tampkit_plugins.sapien_sim.arm_control import ArmControl, idle_joints, rest_positions
 from tampkit_plugins.sapien_sim.params import SapienParams
 from tampkit_plugins.sapien_sim.simulator import make_simulator
-from tampkit_plugins.sapien_sim.urdf import robot_model
+from tampkit_plugins.sapien_sim.urdf import robot_model, stripped_urdf
 from tampkit_plugins.sapien_sim.world import build_world
 
 from tampkit.components import ComponentContext, MotionRequest, SimulationRequest, StageStatus
 from tampkit.loading import robot_from_config, scene_from_config
+from tampkit.robot import ArmSpec
 from tampkit.testing import compose
 
 
@@ -32,6 +35,43 @@ def test_the_kuka_nests_four_cups_in_two_stacks_on_the_tray() -> None:
     for lower, upper in (("cup1", "cup2"), ("cup3", "cup4")):
         assert abs(final[upper].position[2] - final[lower].position[2] - kuka_plans.NEST) < 0.005
         assert abs(final[lower].position[2] - kuka_plans.TRAY_TOP) < 0.002
+
+
+def _swing(articulation: physx.PhysxArticulation, scene: sapien.Scene, arm: ArmSpec) -> np.ndarray:
+    """Drive the arm's joints along a sine from home for a second; where they end."""
+    joints = {joint.name: joint for joint in articulation.active_joints}
+    for link in articulation.links:
+        link.disable_gravity = True
+    for joint in joints.values():
+        joint.set_drive_property(1.0e5, 2.0e3, 1.0e6, "force")
+    qpos = np.zeros(articulation.dof)
+    order = [list(joints).index(name) for name in arm.joints]
+    qpos[order] = arm.home
+    articulation.set_qpos(qpos)
+    for tick in range(240):
+        for name, home in zip(arm.joints, arm.home, strict=True):
+            joints[name].set_drive_target(home + 0.8 * np.sin(tick / 40))
+            joints[name].set_drive_velocity_target(0.8 * 6 * np.cos(tick / 40))
+        scene.step()
+    return np.asarray(articulation.qpos)[order]
+
+
+def test_merging_the_links_of_fixed_joints_keeps_the_arm_s_dynamics(tmp_path) -> None:
+    scene_spec, robot = kuka_plans.kuka_in_tray_a(cups=1)
+    ends = []
+    for merged in (False, True):
+        build_world(scene_spec, None, SapienParams())  # the process-wide PhysX settings of a simulation
+        scene = sapien.Scene([physx.PhysxCpuSystem()])
+        scene.set_timestep(1.0 / 240.0)
+        if merged:
+            articulation = robot_model(robot.urdf).build(scene, {}, sapien.Pose()).articulation
+            assert "gripper_base" not in {link.name for link in articulation.links}
+        else:
+            stripped = tmp_path / "robot.urdf"
+            stripped.write_text(stripped_urdf(robot.urdf))
+            articulation = scene.create_urdf_loader().load(str(stripped))
+        ends.append(_swing(articulation, scene, robot.arms[0]))
+    assert np.allclose(ends[0], ends[1], atol=1e-5)
 
 
 def test_justin_loads_with_both_arms_and_grippers() -> None:

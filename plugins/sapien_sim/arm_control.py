@@ -49,6 +49,11 @@ class TrajectoryProfile:
         self.duration = self._times[-1]
 
     @property
+    def times(self) -> list[float]:
+        """The time of each waypoint."""
+        return self._times
+
+    @property
     def start(self) -> FloatArray:
         """The first waypoint."""
         return self._points[0]

@@ -24,7 +24,7 @@ must stand, upright, near its planned pose.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -236,7 +236,12 @@ class Execution:
                 gap=gap,
             )
         start, drive = self.time, control.drive(profile)
-        failure = self._advance(profile.duration + self.params.hold_seconds, rules, lambda end: drive(end - start))
+        failure = self._advance(
+            profile.duration + self.params.hold_seconds,
+            rules,
+            lambda end: drive(end - start),
+            breaks=[start + t for t in profile.times],
+        )
         if failure is not None:
             return failure
         errors = np.abs(control.positions(arm_names) - profile.end[arm_joints])
@@ -265,13 +270,21 @@ class Execution:
         rules: ContactRules,
         before_step: Callable[[float], None] | None = None,
         until: Callable[[], bool] | None = None,
+        breaks: Sequence[float] = (),
     ) -> Failure | None:
         """Step the physics for ``seconds`` (or until ``until`` holds), watching contacts;
-        ``before_step`` gets the time at which each step will end."""
+        ``before_step`` gets the time at which each step will end. No step
+        spans one of the sorted times ``breaks`` (a trajectory's waypoints,
+        whose corners a long step would cut)."""
         end = self.time + max(seconds, self.params.timestep)
-        while end - self.time > self.params.timestep / 2:
+        shortest = self.params.timestep / 2
+        following = iter([*breaks, end])
+        next_break = next(following)
+        while end - self.time > shortest:
+            while next_break - self.time < shortest:
+                next_break = next(following)
             held = self.held.name if self.held else None
-            step = min(self.pace.step(self.time, held, self.watch.robot_near_object), end - self.time)
+            step = min(self.pace.step(self.time, held, self.watch.robot_near_object), next_break - self.time)
             if before_step is not None:
                 before_step(self.time + step)
             self.world.step(step)

@@ -1,12 +1,14 @@
-"""How long each physics step is: short while objects move by themselves or a
-hand is near one, long while only the robot (and what it holds) moves in
-free space.
+"""How long each physics step is: shortest while the robot knocks an object
+it does not hold (is within contact offset of it while it moves fast), short
+while the robot touches one or objects move by themselves, short enough
+near an object that a hand moves only a few millimetres per step, and long
+while only the robot (and what it holds) moves in free space.
 
-A falling, sliding or nesting cup, and fingers closing on one, need short
-steps; a stiffly driven arm moving through free space does not, and it is
-where a plan spends most of its time. Judging reads a velocity per awake
-body and a pose per body and hand, so the pace is judged again only once
-per long step.
+Fingers knocking a cup need the shortest steps; fingers closing on a cup
+and a falling, sliding or nesting cup need short ones; a fast hand must not
+swing past a cup's rim in one step; a stiffly driven arm moving through
+free space needs none of this, and it is where a plan spends most of its
+time.
 """
 
 from __future__ import annotations
@@ -26,43 +28,50 @@ class Pace:
     def __init__(self, world: World, params: SapienParams, hands: Callable[[], list[FloatArray]]) -> None:
         self._bodies = [(name, body, world.reach[name]) for name, body in world.bodies.items()]
         self._hands = hands
-        self._fine = params.timestep
-        self._coarse = max(params.robot_timestep, params.timestep)
+        self._touching = params.timestep
+        self._fine = max(params.object_timestep, params.timestep)
+        self._coarse = max(params.robot_timestep, self._fine)
         self._rest_speed = params.rest_speed
+        self._impact_speed = params.impact_speed
         self._near = params.near_distance
+        self._travel = params.near_travel
         self._judged_at = -math.inf
         self._last_hands: list[FloatArray] = []
-        self._close = False
+        self._hand_step = self._coarse
         self.quiet = False
         """Whether every object but the held one was at rest when last judged."""
 
     def step(self, time: float, held: str | None, near: bool) -> float:
         """The length of the step that starts at ``time`` while ``held`` is in the
         gripper; ``near`` tells whether the robot is within contact offset of another object."""
-        if time - self._judged_at >= self._coarse - 1e-9:
-            self._judged_at = time
-            bodies = [(body, reach) for name, body, reach in self._bodies if name != held and not body.kinematic]
-            self.quiet = not any(self._moves(body, reach) for body, reach in bodies)
-            self._close = self._near_hand(bodies)
-        return self._coarse if self.quiet and not (near or self._close) else self._fine
+        elapsed, self._judged_at = time - self._judged_at, time
+        bodies = [(body, reach) for name, body, reach in self._bodies if name != held and not body.kinematic]
+        speeds = [(*self._speeds(body), reach) for body, reach in bodies]
+        self.quiet = all(linear + spin * reach < self._rest_speed for linear, spin, reach in speeds)
+        if near and any(linear >= self._impact_speed for linear, _, _ in speeds):
+            return self._touching
+        step = self._fine if near or not self.quiet else self._coarse
+        return min(step, self._step_near_hands(bodies, elapsed))
 
-    def _near_hand(self, bodies: list[tuple[physx.PhysxRigidDynamicComponent, float]]) -> bool:
-        """Whether a hand is, or within the next two long steps may come, within
-        ``near_distance`` of the reach of one of ``bodies`` (a hand is taken to go
-        on as far as it went since the last judgement)."""
+    def _step_near_hands(self, bodies: list[tuple[physx.PhysxRigidDynamicComponent, float]], elapsed: float) -> float:
+        """The longest step in which no hand that is near one of ``bodies`` (within
+        ``near_distance`` of its reach, or going to be within two long steps at the
+        speed it went in the last step) goes farther than ``near_travel``."""
         hands = self._hands()
         last, self._last_hands = self._last_hands, hands
-        reaches = [self._near + 2 * math.dist(now, before) for now, before in zip(hands, last or hands, strict=True)]
-        for body, reach in bodies:
-            centre = body.entity_pose.p
-            for hand, hand_reach in zip(hands, reaches, strict=True):
-                if math.dist(hand, centre) < reach + hand_reach:
-                    return True
-        return False
+        gone = [math.dist(now, before) for now, before in zip(hands, last or hands, strict=True)]
+        step = self._coarse
+        for hand, travel in zip(hands, gone, strict=True):
+            ahead = 2 * self._coarse * travel / elapsed
+            if travel > 0.0 and any(
+                math.dist(hand, body.entity_pose.p) < reach + self._near + ahead for body, reach in bodies
+            ):
+                step = min(step, max(self._touching, self._travel * elapsed / travel))
+        return step
 
-    def _moves(self, body: physx.PhysxRigidDynamicComponent, reach: float) -> bool:
-        """Whether some point of ``body`` within ``reach`` of its frame moves faster than the rest speed."""
+    @staticmethod
+    def _speeds(body: physx.PhysxRigidDynamicComponent) -> tuple[float, float]:
+        """The linear and angular speed of ``body`` (0 while it sleeps)."""
         if body.is_sleeping:
-            return False
-        speed = math.hypot(*body.linear_velocity) + math.hypot(*body.angular_velocity) * reach
-        return speed >= self._rest_speed
+            return 0.0, 0.0
+        return math.hypot(*body.linear_velocity), math.hypot(*body.angular_velocity)

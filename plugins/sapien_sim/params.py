@@ -9,10 +9,13 @@ from dataclasses import dataclass
 class SapienParams:
     """How the plan is simulated and how strictly its outcome is judged.
 
-    Physics: a PhysX step is ``timestep`` long while an object not held
-    moves by itself (falls, slides, tips, nests, is pushed), the robot is
-    within contact offset of one, or a hand is (or at its speed may soon be)
-    within ``near_distance`` of one; it is ``robot_timestep`` long while only
+    Physics: a PhysX step is ``timestep`` long while the robot is within
+    contact offset of an object it does not hold and some object's centre
+    moves faster than ``impact_speed`` (a knock); ``object_timestep`` long while
+    the robot is that near one (closes on it) or such an object moves by
+    itself (falls, slides, tips, nests); short enough that a hand moves at most
+    ``near_travel`` per step while it is (or at its speed may soon be)
+    within ``near_distance`` of one; and ``robot_timestep`` long while only
     the robot and what it holds move in free space (see
     :mod:`tampkit_plugins.sapien_sim.pace`). ``solver_position_iterations``
     and ``solver_velocity_iterations`` set the contact solver's effort per
@@ -57,9 +60,11 @@ class SapienParams:
     (or metres) of the trajectory's end.
     """
 
-    timestep: float = 1.0 / 120.0
+    timestep: float = 1.0 / 240.0
+    object_timestep: float = 1.0 / 120.0
     robot_timestep: float = 1.0 / 30.0
     near_distance: float = 0.01
+    near_travel: float = 0.005
     solver_position_iterations: int = 16
     solver_velocity_iterations: int = 2
     robot_solver_position_iterations: int = 4
@@ -81,6 +86,7 @@ class SapienParams:
     settle_min_seconds: float = 0.5
     settle_max_seconds: float = 2.0
     rest_speed: float = 0.005
+    impact_speed: float = 0.1
     track_interval: float = 0.02
     hold_seconds: float = 0.15
     joint_tolerance: float = 0.05

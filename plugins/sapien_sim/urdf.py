@@ -28,6 +28,7 @@ import sapien
 import sapien.physx as physx
 from sapien.pysapien_pinocchio import PinocchioModel
 from sapien.wrapper.articulation_builder import ArticulationBuilder, JointRecord, LinkBuilder
+from tampkit_plugins.sapien_sim.inertia import Inertial
 
 from tampkit.errors import InputError
 
@@ -137,7 +138,9 @@ class RobotModel:
 
 class _MergedLinks:
     """The link builders of an articulation in which every link held by a
-    fixed joint (or one in ``locked``, welded there) is part of its parent."""
+    fixed joint (or one in ``locked``, welded there) is part of its parent,
+    its shapes and mass with it. A link is kept apart only where the masses
+    cannot be summed (one given by the URDF, the other left to PhysX)."""
 
     def __init__(self, locked: Mapping[str, float]) -> None:
         self._locked = locked
@@ -146,14 +149,14 @@ class _MergedLinks:
         """Each URDF link's kept builder and its pose in that builder's frame."""
         self.shape_links: dict[str, list[str]] = {}
         """For each kept builder, the URDF link of each of its collision shapes, in order."""
+        self._inertials: dict[str, Inertial | None] = {}
 
     def add(self, link: LinkBuilder) -> None:
         """Add ``link``, whose parent was added before it."""
         record = link.joint_record
         if record.name in self._locked:
             record = _welded(record, self._locked[record.name])
-        if link.parent is not None and record.joint_type == "fixed":
-            self._merge(link, record)
+        if link.parent is not None and record.joint_type == "fixed" and self._merge(link, record):
             return
         kept = copy.copy(link)
         kept.index, kept.joint_record = len(self.kept), record
@@ -164,13 +167,23 @@ class _MergedLinks:
         self.kept.append(kept)
         self.owners[link.name] = (kept, sapien.Pose())
         self.shape_links[link.name] = [link.name] * len(link.collision_records)
+        self._inertials[link.name] = Inertial.of(link, sapien.Pose())
 
-    def _merge(self, link: LinkBuilder, record: JointRecord) -> None:
+    def _merge(self, link: LinkBuilder, record: JointRecord) -> bool:
+        """Merge ``link`` into its parent's kept builder; ``False`` where their masses cannot be summed."""
         owner, offset = self.owners[link.parent.name]
         in_owner = offset * record.pose_in_parent * record.pose_in_child.inv()
+        mine, theirs = Inertial.of(link, in_owner), self._inertials[owner.name]
+        if (mine is None) != (theirs is None):
+            return False
+        if mine is not None and theirs is not None:
+            total = theirs + mine
+            total.apply(owner)
+            self._inertials[owner.name] = total
         owner.collision_records.extend(dataclasses.replace(r, pose=in_owner * r.pose) for r in link.collision_records)
         self.shape_links[owner.name].extend([link.name] * len(link.collision_records))
         self.owners[link.name] = (owner, in_owner)
+        return True
 
 
 @dataclass(frozen=True)
