@@ -90,11 +90,13 @@ class Arm:
         valid[usable] = checker.valid(chosen[usable])
         solutions, collisions = [], []
         for t in range(len(q)):
-            distinct: list[FloatArray] = []
-            for solution in chosen[t][valid[t]]:
-                if all(np.linalg.norm(solution - other) > 1e-2 for other in distinct):
-                    distinct.append(solution)
-            solutions.append(distinct)
+            free = chosen[t][valid[t]]
+            close = np.linalg.norm(free[:, None] - free[None], axis=2) <= 1e-2
+            distinct: list[int] = []
+            for i in range(len(free)):
+                if not close[i, distinct].any():
+                    distinct.append(i)
+            solutions.append(list(free[distinct]))
             blocked = chosen[t][usable[t] & ~valid[t]]
             collisions.append(checker.collisions(blocked[0]) if len(blocked) and not distinct else [])
         return IkOutcome(solutions, [bool(r) for r in reached.any(axis=1)], collisions)
