@@ -93,7 +93,6 @@ def test_simulated_justin_puts_its_hands_where_the_planner_computes_them() -> No
             planned = arm.open.tool(q)[0]
             simulated = control.tool_pose(arm.spec).to_transformation_matrix()
             assert np.allclose(simulated, planned, atol=1e-4), arm.name
-            assert np.allclose(world.robot.positions([arm.spec.tool_link])[0], planned[:3, 3], atol=1e-4)
 
 
 def test_justin_with_its_idle_joints_welded_stands_where_the_driven_joints_put_it() -> None:

@@ -261,7 +261,7 @@ class ArmControl:
 
     def tool_positions(self) -> list[FloatArray]:
         """The position in the world of the tool link of every arm that can move (is not welded)."""
-        return self.robot.positions(self._moving_tools)
+        return [self.robot.pose(link).p for link in self._moving_tools]
 
     def lift_stops(self, arm: ArmSpec) -> None:
         """Let the arm's gripper joints close freely again."""

@@ -63,18 +63,20 @@ class ContactWatch:
         """The deepest contact that ``rules`` do not allow, if any; also notes
         whether the robot is near a movable object other than ``gripped``."""
         world = self._world
-        robot = world.robot_links
+        robot, dynamic = world.robot_links, self._dynamic
         held = world.component(rules.held) if rules.held is not None else None
         in_hand = world.component(gripped) if gripped is not None else None
         worst: Contact | None = None
-        self.robot_near_object = False
+        near = False
         for contact in world.scene.get_contacts():
             a, b = contact.bodies
-            a_robot, b_robot = a in robot, b in robot
-            if a_robot != b_robot:
-                other = b if a_robot else a
-                self.robot_near_object |= other in self._dynamic and other is not in_hand
-            elif held is not a and held is not b:
+            if a in robot:
+                if b in robot:
+                    continue
+                near = near or (b in dynamic and b is not in_hand)
+            elif b in robot:
+                near = near or (a in dynamic and a is not in_hand)
+            elif held is None or (a is not held and b is not held):
                 continue
             separation = min(p.separation for p in contact.points)
             if separation >= self._distance:
@@ -84,6 +86,7 @@ class ContactWatch:
                 continue
             if worst is None or -separation > worst.depth:
                 worst = Contact(name_a, name_b, max(0.0, -float(separation)))
+        self.robot_near_object = near
         return worst
 
     def _name(self, contact: physx.PhysxContact, side: int) -> str:

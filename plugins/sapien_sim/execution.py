@@ -105,7 +105,7 @@ class Execution:
         """Settle the initial scene, then execute every step and check its outcome."""
         self.recorder.sample(0.0)
         states: list[GeometricState] = []
-        failure = self._settle(_NO_CONTACTS) or self._check_poses(plan.initial)
+        failure = self._settle(_NO_CONTACTS) or self._check_poses(self.world.state(self.fixed), plan.initial)
         for index, step in enumerate(plan.steps, start=1):
             if failure is not None:
                 break
@@ -113,7 +113,7 @@ class Execution:
             failure = self._execute(step)
             state = self.world.state(self.fixed)
             if failure is None:
-                failure = self._check_poses(step.state)
+                failure = self._check_poses(state, step.state)
             if failure is None:
                 states.append(state)
         self.recorder.sample(self.time)
@@ -318,8 +318,8 @@ class Execution:
 
     # --- outcome ---------------------------------------------------------------------
 
-    def _check_poses(self, planned: GeometricState) -> Failure | None:
-        problems = pose_problems(self.world.state(self.fixed), planned, tuple(self.world.bodies), self.params)
+    def _check_poses(self, simulated: GeometricState, planned: GeometricState) -> Failure | None:
+        problems = pose_problems(simulated, planned, tuple(self.world.bodies), self.params)
         if not problems:
             return None
         first = problems[0]

@@ -17,8 +17,8 @@ import math
 from collections.abc import Callable
 
 import sapien.physx as physx
+from tampkit_plugins.sapien_sim.arm_control import FloatArray
 from tampkit_plugins.sapien_sim.params import SapienParams
-from tampkit_plugins.sapien_sim.urdf import FloatArray
 from tampkit_plugins.sapien_sim.world import World
 
 
@@ -39,16 +39,16 @@ class Pace:
         self._last_hands: list[FloatArray] = []
         self._hand_step = self._coarse
         self.quiet = False
-        """Whether every object but the held one was at rest when last judged."""
+        """Whether the centre of every object but the held one was at rest when last judged."""
 
     def step(self, time: float, held: str | None, near: bool) -> float:
         """The length of the step that starts at ``time`` while ``held`` is in the
         gripper; ``near`` tells whether the robot is within contact offset of another object."""
         elapsed, self._judged_at = time - self._judged_at, time
         bodies = [(body, reach) for name, body, reach in self._bodies if name != held and not body.kinematic]
-        speeds = [(*self._speeds(body), reach) for body, reach in bodies]
-        self.quiet = all(linear + spin * reach < self._rest_speed for linear, spin, reach in speeds)
-        if near and any(linear >= self._impact_speed for linear, _, _ in speeds):
+        fastest = max((self._speed(body) for body, _ in bodies), default=0.0)
+        self.quiet = fastest < self._rest_speed
+        if near and fastest >= self._impact_speed:
             return self._touching
         step = self._fine if near or not self.quiet else self._coarse
         return min(step, self._step_near_hands(bodies, elapsed))
@@ -70,8 +70,6 @@ class Pace:
         return step
 
     @staticmethod
-    def _speeds(body: physx.PhysxRigidDynamicComponent) -> tuple[float, float]:
-        """The linear and angular speed of ``body`` (0 while it sleeps)."""
-        if body.is_sleeping:
-            return 0.0, 0.0
-        return math.hypot(*body.linear_velocity), math.hypot(*body.angular_velocity)
+    def _speed(body: physx.PhysxRigidDynamicComponent) -> float:
+        """How fast the centre of mass of ``body`` moves (0 while it sleeps)."""
+        return 0.0 if body.is_sleeping else math.hypot(*body.linear_velocity)

@@ -53,7 +53,7 @@ class SapienParams:
     ``contact_distance``; they are looked at after every step that ends
     ``contact_interval`` seconds or more after the last look. Releases and
     the start settle for ``settle_min_seconds`` to ``settle_max_seconds``,
-    until no point of any object moves faster than ``rest_speed`` (m/s).
+    until no object's centre of mass moves faster than ``rest_speed`` (m/s).
     Tracks sample every ``track_interval`` seconds;
     ``hold_seconds`` lets the arm converge at the end of each trajectory,
     and the arm's final joints must be within ``joint_tolerance`` radians
@@ -82,7 +82,7 @@ class SapienParams:
     max_tilt: float = 0.35
     fall_drop: float = 0.03
     contact_distance: float = 0.001
-    contact_interval: float = 1.0 / 120.0
+    contact_interval: float = 1.0 / 60.0
     settle_min_seconds: float = 0.5
     settle_max_seconds: float = 2.0
     rest_speed: float = 0.005

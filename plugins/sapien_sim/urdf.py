@@ -18,21 +18,17 @@ import functools
 import math
 import tempfile
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-import numpy.typing as npt
 import sapien
 import sapien.physx as physx
-from sapien.pysapien_pinocchio import PinocchioModel
 from sapien.wrapper.articulation_builder import ArticulationBuilder, JointRecord, LinkBuilder
 from tampkit_plugins.sapien_sim.inertia import Inertial
 
 from tampkit.errors import InputError
 
-FloatArray = npt.NDArray[np.float64]
 _REVOLUTE = ("revolute", "revolute_unwrapped", "continuous")
 
 
@@ -109,7 +105,6 @@ class RobotModel:
     mimics: tuple[Mimic, ...]
     mounted: frozenset[str]
     _builder: ArticulationBuilder
-    _kinematics: dict[tuple[tuple[str, float], ...], PinocchioModel] = field(default_factory=dict, compare=False)
 
     def build(self, scene: sapien.Scene, locked: Mapping[str, float], base: sapien.Pose) -> BuiltRobot:
         """A new articulation in ``scene``, its root fixed at ``base``, every joint
@@ -130,10 +125,7 @@ class RobotModel:
         shapes = {}
         for owner in merged.kept:
             shapes.update(zip(bodies[owner.name].collision_shapes, merged.shape_links[owner.name], strict=True))
-        key = tuple(sorted(locked.items()))
-        if key not in self._kinematics:
-            self._kinematics[key] = articulation.create_pinocchio_model()
-        return BuiltRobot(articulation, frames, shapes, base, self._kinematics[key])
+        return BuiltRobot(articulation, frames, shapes)
 
 
 class _MergedLinks:
@@ -195,26 +187,11 @@ class BuiltRobot:
     articulation: physx.PhysxArticulation
     frames: Mapping[str, tuple[physx.PhysxArticulationLinkComponent, sapien.Pose]]
     shape_links: Mapping[physx.PhysxCollisionShape, str]
-    base: sapien.Pose
-    kinematics: PinocchioModel
-    """Forward kinematics of the articulation, relative to its root."""
 
     def pose(self, link: str) -> sapien.Pose:
         """The world pose of the URDF link ``link``."""
         body, offset = self.frames[link]
         return body.entity_pose * offset
-
-    def positions(self, links: Sequence[str]) -> list[FloatArray]:
-        """The world positions of the URDF links ``links``, computed from the joint
-        positions: the first read of a link's pose after a step costs PhysX far more."""
-        self.kinematics.compute_forward_kinematics(self.articulation.qpos)
-        indices = self._indices
-        return [(self.base * self.kinematics.get_link_pose(indices[link]) * self.frames[link][1]).p for link in links]
-
-    @functools.cached_property
-    def _indices(self) -> dict[str, int]:
-        index = {body.name: i for i, body in enumerate(self.articulation.links)}
-        return {name: index[body.name] for name, (body, _) in self.frames.items()}
 
 
 def _welded(record: JointRecord, position: float) -> JointRecord:
