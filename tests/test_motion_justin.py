@@ -4,7 +4,7 @@ shoulder by the right arm where it reaches, and by the left arm where the right 
 
 from __future__ import annotations
 
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from typing import Any
 
 import numpy as np
@@ -44,8 +44,9 @@ def test_auto_picks_the_left_arm_for_a_cup_of_the_row() -> None:
 
 
 def test_auto_takes_the_nearer_arm_where_it_reaches_and_the_other_where_it_does_not() -> None:
-    # cup1 stands on the table's near right corner, nearer Justin's right shoulder.
-    start = (-0.25, -0.35, 0.72)
+    # cup1 stands on the table in front of the tray, right of the middle: nearer Justin's right
+    # shoulder, within reach of both arms.
+    start = (-0.25, -0.12, 0.72)
     scene, robot = motion_plans.load(
         "tray_a", "justin", ["scene.cups=1", f"scene.objects.cup1.pose.position=[{start[0]},{start[1]},{start[2]}]"]
     )
@@ -53,10 +54,13 @@ def test_auto_takes_the_nearer_arm_where_it_reaches_and_the_other_where_it_does_
         arm.name: arm.shoulder() for arm in build(ComponentContext(asdict(OmplParams()), scene, robot, 0)).arms
     }
     assert np.linalg.norm(shoulders["right"] - start) < np.linalg.norm(shoulders["left"] - start)
-    nearby = _plan(scene, robot, motion_plans.pick_and_place(scene, {"cup1": Pose((-0.15, -0.35, 0.72))}, "table"))
+    nearby = _plan(scene, robot, motion_plans.pick_and_place(scene, {"cup1": Pose((-0.25, -0.22, 0.72))}, "table"))
     assert nearby.status is StageStatus.OK, nearby.failure
     assert set(_arms(nearby)) == {"right"}
-    # The right arm cannot put it on the tray: the left arm grasps it instead.
-    onto_tray = _plan(scene, robot, motion_plans.pick_and_place(scene, {"cup1": Pose((-0.07, -0.07, 0.74))}))
-    assert onto_tray.status is StageStatus.OK, onto_tray.failure
-    assert set(_arms(onto_tray)) == {"left"}
+    # The right arm cannot put it down on the far left of the table: the left arm grasps it instead.
+    far_left = motion_plans.pick_and_place(scene, {"cup1": Pose((-0.15, 0.32, 0.72))}, "table")
+    right_only = _plan(scene, replace(robot, active_arm="right"), far_left)
+    assert right_only.status is StageStatus.FAILED and right_only.failure.reason == "ik_unreachable"
+    by_left = _plan(scene, robot, far_left)
+    assert by_left.status is StageStatus.OK, by_left.failure
+    assert set(_arms(by_left)) == {"left"}

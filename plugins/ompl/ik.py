@@ -120,11 +120,17 @@ class IkSolver:
 
     def along(self, targets: FloatArray, start: FloatArray) -> FloatArray | None:
         """Configurations (T, n) for a sequence of nearby targets, each the solution nearest the
-        one before (``start`` before the first; a 7-DOF arm keeps its third joint), or ``None``
-        where a target is out of reach."""
-        if self.analytic is None:
+        one before (``start`` before the first), or ``None`` where a target is out of reach.
+        A 7-DOF arm keeps its third joint where it can, else the numeric solver moves it too."""
+        path = None if self.analytic is None else self._closed_form_along(targets, start)
+        if path is None and (self.analytic is None or self.analytic.redundant):
+            # Damped least squares, which may also move a 7-DOF arm's third joint.
             q, converged = solve_ik(self.kinematics, targets, np.repeat(start[None], len(targets), axis=0))
-            return q if converged.all() else None
+            path = q if converged.all() else None
+        return path
+
+    def _closed_form_along(self, targets: FloatArray, start: FloatArray) -> FloatArray | None:
+        assert self.analytic is not None
         thirds = np.full(len(targets), start[2]) if self.analytic.redundant else None
         solutions, reached = self.analytic.solve(targets, thirds)
         # Whole turns nearest the start are those nearest each step unless a joint travels half

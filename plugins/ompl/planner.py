@@ -1,9 +1,9 @@
 """The ``ompl`` motion planner: grasps and arm trajectories for every step of a geometric plan.
 
 A grasp step plans a free motion to above the object, a straight approach and
-the gripper's closing; the grasp is chosen so that every later placement of
-the object with it is reachable and collision-free (a grasp that cannot put
-the object down is useless). A move step lifts the object, plans a free
+the gripper's closing; the grasp is chosen so that the object can be lifted
+from it and every later placement of the object with it is reachable and
+collision-free (a grasp that cannot put the object down is useless). A move step lifts the object, plans a free
 motion to above its new place and lowers it; a release step opens the
 gripper and retreats along the tool axis. On a robot with several arms (Justin)
 each arm is planned with the others at home, so a release also takes the arm
@@ -60,6 +60,7 @@ class _Held:
     grasp: GraspCandidate
     object_in_tool: FloatArray
     placements: dict[int, _Placement] = field(default_factory=dict)  # by move step, found with the grasp
+    lifts: dict[int, FloatArray] = field(default_factory=dict)  # by move step, found with the grasp
 
 
 class OmplMotionPlanner:
@@ -284,6 +285,12 @@ class OmplMotionPlanner:
                 problems.append(placed)
                 return None
             held.placements[later] = placed
+        if laters:
+            lift = self._lift(plan, laters[0], held, q_grasp)
+            if isinstance(lift, Failure):
+                problems.append(lift)
+                return None
+            held.lifts[laters[0]] = lift
         path = self._free_path(index, name, arm, checker, self._q[arm.name], retreat[-1], problems)
         if path is None:
             return None
@@ -446,6 +453,25 @@ class OmplMotionPlanner:
             return _Placement(q_place, rise[::-1])
         return None
 
+    def _lift(
+        self,
+        plan: GeometricPlan,
+        index: int,
+        held: _Held,
+        start: FloatArray,
+        checker: CollisionChecker | None = None,
+    ) -> FloatArray | Failure:
+        """The straight lift of ``held`` from ``start`` at the beginning of move step ``index``
+        (``checker``: that step's holding checker, if built)."""
+        params = self.params
+        checker = checker or self._holding_checker(plan, index, held)
+        up = np.array([0.0, 0.0, params.lift_distance])
+        lift = held.arm.straight(checker, start, up, params.straight_steps, params.resolution)
+        if lift is None:
+            message = f"step {index}: {held.name} cannot be lifted straight up"
+            return _failure("no_path", message, step=index, object=held.name, arm=held.arm.name)
+        return lift
+
     def _containers(self, name: str, poses: dict[str, Pose]) -> list[str]:
         """The movable objects that ``name`` is inside at ``poses`` (their solids overlap,
         as a cup's nested in another)."""
@@ -476,7 +502,7 @@ class OmplMotionPlanner:
     def _move(self, plan: GeometricPlan, index: int, held: _Held, poses: dict[str, Pose]) -> tuple[Trajectory, Pose]:
         """The carrying trajectory and where it leaves the object in the hand (its
         planned pose, or a little above it where the hand lets go over a nest)."""
-        params, arm = self.params, held.arm
+        arm = held.arm
         start = self._q[arm.name]
         checker = self._holding_checker(plan, index, held)
         if not checker.valid(start)[0]:
@@ -484,11 +510,9 @@ class OmplMotionPlanner:
         placed = held.placements[index] if index in held.placements else self._placement(plan, index, held, start)
         if isinstance(placed, Failure):
             raise StepFailure(placed)
-        up = np.array([0.0, 0.0, params.lift_distance])
-        lift = arm.straight(checker, start, up, params.straight_steps, params.resolution)
-        if lift is None:
-            message = f"step {index}: {held.name} cannot be lifted straight up"
-            raise StepFailure(_failure("no_path", message, step=index, object=held.name, arm=arm.name))
+        lift = held.lifts[index] if index in held.lifts else self._lift(plan, index, held, start, checker)
+        if isinstance(lift, Failure):
+            raise StepFailure(lift)
         problems: list[Failure] = []
         path = self._free_path(index, held.name, arm, checker, lift[-1], placed.lowering[0], problems)
         if path is None:
