@@ -5,13 +5,14 @@
 # Posture: the torso stays at its URDF rest, the working posture of robots/justin/justin.urdf
 # (torso2 = 0.15, torso3 = 0.25, torso4 = -0.40 rad: lower torso leaning 0.15 rad towards the
 # table, upper torso 0.40 rad, chest upright; shoulders 1.46 m above the floor). The base stands
-# square to the table, centred on the tray, its front 1 cm from the table's edge (x = -0.35), so
-# that the shoulders are 0.31 m behind that edge. From above (top grasp) with a straight approach
-# and lift, and 3 cm to spare in x and y, the left arm reaches every cup start of the tray scenes
-# (y = 0.25, x = -0.20 .. 0.19) and the tray but its far right corner, the right arm the tray but its
-# far left corner (tests/test_justin_model.py).
-# Each home keeps its hand beside the body above the table's edge (left: out past the row of cups,
-# right: beside the tray), clear of the tray, the cups and the other arm's reach.
+# square to the table, centred on the tray, its front 1 cm from the table's edge (x = -0.35); the
+# shoulders are then 4 cm in over the edge (x = -0.31). From above (top grasp) with a straight
+# approach and lift, and 3 cm to spare in x and y, the left arm reaches every cup start of the tray
+# scenes (y = 0.25, x = -0.20 .. 0.19) and the tray but its far right corner, the right arm the
+# tray but its far left corner (tests/test_justin_model.py prints the map).
+# Homes: each hand waits beside the body, turned back towards it, clear of the tray, the cups and
+# the other arm's reach: the left one out past the table's left edge (0.57 m left of the centre
+# line, 1.0 m high), the right one over the table's near edge right of the tray.
 name: justin
 urdf: justin/justin.urdf
 base: {position: [-0.56, 0.0, 0.0], orientation: [1.0, 0.0, 0.0, 0.0]}
