@@ -3,8 +3,8 @@
      LWR-III arms with parallel two-finger hands; written by hand from the public figures of
      /work/shared/reference/kinematics.md and cross-checked with the nominal kinematics of Agile
      Justin in DLR's rokin (Robots/Justin19/justin19_par.py: DH_TORSO, DH_LEFT, DH_RIGHT,
-     F_LEFT_BASE, F_RIGHT_BASE, coupled_passive_joints). tests/test_justin_model.py checks every
-     number below. Collision geometry: primitives (ours).
+     F_LEFT_BASE, F_RIGHT_BASE, coupled_passive_joints). tests/test_justin_model.py checks the
+     published numbers below. Heights, link shapes and the hand are ours (primitives).
 
      Axes: every link frame has x forward, y left, z up when the robot stands at zero (arm frames:
      z along the arm). Torso: torso1 turns about z at 0.6 m; torso2, torso3, torso4 are pitch
