@@ -171,6 +171,18 @@ class _Solids:
     radius: FloatArray  # (S,)
     objects: list[fcl.CollisionObject]
 
+    def plus(self, other: _Solids) -> _Solids:
+        """These solids followed by ``other``'s."""
+        return _Solids(
+            names=self.names + other.names,
+            links=np.concatenate([self.links, other.links]),
+            local=np.concatenate([self.local, other.local]),
+            box_centre=np.concatenate([self.box_centre, other.box_centre]),
+            half=np.concatenate([self.half, other.half]),
+            radius=np.concatenate([self.radius, other.radius]),
+            objects=self.objects + other.objects,
+        )
+
     @staticmethod
     def of(entries: list[tuple[str, int, FloatArray, str, tuple[float, ...], CollisionShape | None]]) -> _Solids:
         """Solids from (name, link index, transform, kind, dims, mesh shape or None) entries."""
@@ -255,19 +267,10 @@ class CollisionChecker:
         self._held_ignores = tuple(held_ignores)
         arm = _arm_solids(kinematics)
         self._static = arm.static
-        pairs, static_pairs = list(arm.pairs), list(arm.static_pairs)
-        shapes = arm.moving
+        shapes, pairs, static_pairs = arm.moving, list(arm.pairs), list(arm.static_pairs)
         if held is not None:
-            attached = _Solids.of(
-                [(f"held:{held.name}", kinematics.tool_index, held.in_tool, held.kind, held.dims, None)]
-            )
-            shapes = _Solids(
-                *(
-                    getattr(shapes, f) + getattr(attached, f)
-                    if f in ("names", "objects")
-                    else np.concatenate([getattr(shapes, f), getattr(attached, f)])
-                    for f in ("names", "links", "local", "box_centre", "half", "radius", "objects")
-                )
+            shapes = shapes.plus(
+                _Solids.of([(f"held:{held.name}", kinematics.tool_index, held.in_tool, held.kind, held.dims, None)])
             )
             last = len(shapes.names) - 1
             pairs += [(i, last) for i, name in enumerate(shapes.names[:-1]) if name not in held.touching_links]
@@ -279,31 +282,33 @@ class CollisionChecker:
         self._pair_first, self._pair_second = pairs_array[:, 0], pairs_array[:, 1]
         self._pair_reach_squared = (shapes.radius[self._pair_first] + shapes.radius[self._pair_second]) ** 2
         self._obstacle_objects = [_fcl_object(o.kind, o.dims, o.centre) for o in self.obstacles]
-        # The fixed bodies: the obstacles, then the robot's static shapes.
-        static = self._static
+        self._set_fixed_bodies(arm.static_centre, static_pairs, None if held is None else set(held_ignores))
+
+    def _set_fixed_bodies(
+        self, static_centre: FloatArray, static_pairs: list[tuple[int, int]], held_ignores: set[str] | None
+    ) -> None:
+        """The fixed bodies, the obstacles and then the robot's static shapes, with the
+        squared sphere distance below which each moving shape is tested against each
+        (never for the pairs that are not checked)."""
+        obstacles, static = self.obstacles, self._static
         self._fixed_objects = self._obstacle_objects + static.objects
-        self._fixed_names = [o.name for o in self.obstacles] + static.names
-        self._fixed_centre = np.concatenate(
-            [np.array([o.centre[:3, 3] for o in self.obstacles]).reshape(-1, 3), arm.static_centre]
-        )
+        self._fixed_names = [o.name for o in obstacles] + static.names
+        centres = np.array([o.centre[:3, 3] for o in obstacles]).reshape(-1, 3)
+        self._fixed_centre = np.concatenate([centres, static_centre])
         self._fixed_rotation = np.concatenate(
-            [np.array([o.centre[:3, :3] for o in self.obstacles]).reshape(-1, 3, 3), static.local[:, :3, :3]]
+            [np.array([o.centre[:3, :3] for o in obstacles]).reshape(-1, 3, 3), static.local[:, :3, :3]]
         )
-        self._fixed_half = np.concatenate(
-            [np.array([o.half_extents for o in self.obstacles]).reshape(-1, 3), static.half]
-        )
+        self._fixed_half = np.concatenate([np.array([o.half_extents for o in obstacles]).reshape(-1, 3), static.half])
         self._fixed_squared = np.sum(self._fixed_centre**2, axis=1)
-        count = len(self.obstacles)
-        self._fixed_mask = np.zeros((len(shapes.names), count + len(static.names)), dtype=bool)
-        self._fixed_mask[:, :count] = True
-        if held is not None:
-            ignored = set(held_ignores)
-            self._fixed_mask[-1, :count] = [o.name not in ignored for o in self.obstacles]
+        count = len(obstacles)
+        checked = np.zeros((len(self._shapes.names), count + len(static.names)), dtype=bool)
+        checked[:, :count] = True
+        if held_ignores is not None:
+            checked[-1, :count] = [o.name not in held_ignores for o in obstacles]
         for i, k in static_pairs:
-            self._fixed_mask[i, count + k] = True
-        # A shape's sphere and a fixed box's sphere overlap below this squared distance; never where masked.
-        reach = shapes.radius[:, None] + np.linalg.norm(self._fixed_half, axis=1)
-        self._fixed_reach = np.where(self._fixed_mask, reach * reach, -np.inf)
+            checked[i, count + k] = True
+        reach = self._shapes.radius[:, None] + np.linalg.norm(self._fixed_half, axis=1)
+        self._fixed_reach = np.where(checked, reach * reach, -np.inf)
 
     def with_obstacles(self, obstacles: Iterable[Obstacle]) -> CollisionChecker:
         """The same arm, held object and exclusions among other obstacles."""

@@ -3,12 +3,13 @@
 A grasp step plans a free motion to above the object, a straight approach and
 the gripper's closing; the grasp is chosen so that the object can be lifted
 from it and every later placement of the object with it is reachable and
-collision-free (a grasp that cannot put the object down is useless). A move step lifts the object, plans a free
-motion to above its new place and lowers it; a release step opens the
-gripper and retreats along the tool axis. On a robot with several arms (Justin)
-each arm is planned with the others at home, so a release also takes the arm
-back home, and with ``arm: auto`` each object is grasped by the first arm,
-nearest shoulder first, whose grasp reaches every later placement of it.
+collision-free (a grasp that cannot put the object down is useless). A move
+step lifts the object, plans a free motion to above its new place and lowers
+it; a release step opens the gripper and retreats along the tool axis. On a
+robot with several arms (Justin) each arm is planned with the others at home,
+so a release also takes the arm back home, and with ``arm: auto`` each object
+is grasped by the first arm, nearest shoulder first, whose grasp reaches every
+later placement of it.
 """
 
 from __future__ import annotations
@@ -248,9 +249,10 @@ class OmplMotionPlanner:
         placements: dict[tuple[int, int], _Placement | Failure],
         problems: list[Failure],
     ) -> tuple[Grasp, Trajectory] | None:
-        """The grasp at ``q_grasp``, if the hand gets there and can put the object down at
-        every later move. The object sits in the hand the same way whichever configuration
-        reaches the grasp, so ``placements`` keeps each placement by (move step, grasp)."""
+        """The grasp at ``q_grasp``, if the hand gets there, can put the object down at every
+        later move and lift it from there. The object sits in the hand the same way whichever
+        configuration reaches the grasp, so ``placements`` keeps each placement by (move
+        step, grasp)."""
         params = self.params
         name = plan.steps[index].action.args[plan.steps[index].primitive.object_arg]
         laters = _later_moves(plan, index, name)
