@@ -37,7 +37,6 @@ class Pace:
         self._travel = params.near_travel
         self._judged_at = -math.inf
         self._last_hands: list[FloatArray] = []
-        self._hand_step = self._coarse
         self.quiet = False
         """Whether the centre of every object but the held one was at rest when last judged."""
 
