@@ -157,7 +157,9 @@ def test_three_cups_fill_the_pockets_of_tray_d_and_a_fourth_nests(model: Predica
     final = _on_tray(cups) | {"(above cup4 cup1)", "(touching cup4 cup1)", "(touching cup1 cup4)"}
     final -= {"(touching cup4 tray)"}
     steps = [("cup1", "move", "tray"), ("cup2", "move", "tray"), ("cup3", "move", "tray"), ("cup4", "stack", "cup1")]
-    result = _regress(model, scene, _plan(model, scene, steps, final), seed=0)
+    # A time limit the search never reaches, so that the outcome depends on the seed alone, not on the load.
+    optimiser = _optimiser(time_limit=60.0)
+    result = _regress(model, scene, _plan(model, scene, steps, final), seed=0, optimiser=optimiser)
     assert result.status is StageStatus.OK and result.plan is not None
     state = result.plan.steps[-1].state
     bodies = {name: _body(scene, state, name) for name in state.poses}
