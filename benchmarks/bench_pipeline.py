@@ -3,8 +3,10 @@
 For every tray scene and cup count it runs the full pipeline (classification,
 Fast Downward, BFGS geometry, OMPL motion, SAPIEN simulation) in this process,
 as ``tampkit +robot=ROBOT +scene=tray_X scene.cups=N`` would, and prints our
-total time (interpreter start-up excluded) beside the paper's Table 3 time and
-the ratio. It then times whole ``tampkit`` processes for tray A with one cup
+total time (the run's ``times.total``: interpreter start-up, config
+composition and component set-up excluded) beside the paper's Table 3 time and
+the ratio, and the time with composition and set-up included. It then times
+whole ``tampkit`` processes for tray A with one cup
 (the figure to set beside PDDLStream's 1.0 to 1.4 s for its one-object Kuka
 kitchen problem on this kind of machine). The last line is JSON.
 
@@ -30,10 +32,12 @@ TARGET_SPEEDUP = 30.0
 
 def scenario(robot: str, tray: str, cups: int, seed: int) -> dict[str, object]:
     """One run of the pipeline; its outcome, backtracks, times and ratio to the paper."""
+    started = time.perf_counter()
     result = testing.run(
         [f"+robot={robot}", f"+scene=tray_{tray}", f"scene.cups={cups}", f"seed={seed}"],
         plugins={},
     )
+    with_setup = time.perf_counter() - started
     document = result.to_dict()
     paper = min(total for _, _, total in PAPER_TABLE3[(tray.upper(), cups)])
     total = result.times.total
@@ -45,6 +49,7 @@ def scenario(robot: str, tray: str, cups: int, seed: int) -> dict[str, object]:
         "geometric_backtracks": result.geometric_backtracks,
         "symbolic_backtracks": result.symbolic_backtracks,
         "times": {k: round(v, 3) for k, v in result.times.to_dict().items()},
+        "with_setup_s": round(with_setup, 3),
         "paper_total_s": paper,
         "speedup": round(paper / total, 1),
         "meets_target": result.status.value == "solved" and paper / total >= TARGET_SPEEDUP,
@@ -93,7 +98,8 @@ def main() -> None:
             print(
                 f"tray {row['tray']} {cups} cups: {row['status']:8} {row['outcome']:10} "
                 f"bt {row['geometric_backtracks']}/{row['symbolic_backtracks']} "
-                f"{row['times']['total']:7.2f} s (paper {row['paper_total_s']:7.2f} s, x{row['speedup']})",
+                f"{row['times']['total']:7.2f} s (paper {row['paper_total_s']:7.2f} s, x{row['speedup']}; "
+                f"{row['with_setup_s']:.2f} s with config and set-up)",
                 flush=True,
             )
     processes = whole_process(args.robot, args.processes) if args.processes else []
