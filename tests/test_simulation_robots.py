@@ -22,6 +22,7 @@ from tampkit_plugins.sapien_sim.world import build_world
 
 from tampkit.components import ComponentContext, MotionRequest, SimulationRequest, StageStatus
 from tampkit.loading import robot_from_config, scene_from_config
+from tampkit.model import GeometricPlan, GeometricState, GeometricStep, Pose, Primitive, PrimitiveKind, SymbolicAction
 from tampkit.robot import ArmSpec
 from tampkit.testing import compose
 
@@ -136,3 +137,41 @@ def test_trajectories_of_the_ompl_planner_that_drive_the_gripper_execute_cleanly
     for name in ("cup1", "cup2"):
         planned, simulated = motion.plan.steps[-1].state[name].position, result.states[-1][name].position
         assert max(abs(a - b) for a, b in zip(planned, simulated, strict=True)) < 0.02
+
+
+def _nest_plan(plan: GeometricPlan, upper: str, lower: str, nest: float) -> GeometricPlan:
+    """``plan`` followed by grasping ``upper``, stacking it ``nest`` up into ``lower`` and releasing it."""
+    poses = dict(plan.steps[-1].state.poses)
+    x, y, z = poses[lower].position
+    steps = list(plan.steps)
+    for action, kind, args in (
+        ("grasp", PrimitiveKind.GRASP, (upper,)),
+        ("stack", PrimitiveKind.MOVE, (upper, lower)),
+        ("release", PrimitiveKind.RELEASE, (upper,)),
+    ):
+        if kind is PrimitiveKind.MOVE:
+            poses[upper] = Pose((x, y, z + nest))
+        steps.append(GeometricStep(SymbolicAction(action, args), Primitive(kind, 0), GeometricState(dict(poses))))
+    return GeometricPlan(plan.initial, tuple(steps))
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="ompl: the held cup is not checked against the cup it is nested into during the free transit "
+    "(held_ignores), so the joint-space path sweeps it through the lower cup's rim before the straight lowering",
+)
+def test_justin_nests_a_cup_planned_by_the_ompl_planner_in_tray_d_without_slip() -> None:
+    """The paper's tray D case in small: cup1 onto the tray where the nested 4-cup plan
+    puts it, cup2 into it; the carried cup must come down into the lower one from above."""
+    scene, robot = motion_plans.load("tray_d", "justin", ["scene.cups=2"])
+    first = motion_plans.pick_and_place(scene, {"cup1": Pose((-0.09, 0.07, 0.7405))})
+    plan = _nest_plan(first, "cup2", "cup1", 0.0326)
+    planner = build_motion_planner(ComponentContext(asdict(OmplParams()), scene, robot, seed=0))
+    motion = planner.plan(MotionRequest(plan))
+    assert motion.status is StageStatus.OK, motion.failure
+    result = make_simulator(ComponentContext({}, scene, robot, seed=0)).simulate(SimulationRequest(motion.plan))
+    assert result.status is StageStatus.OK, result.failure
+    final = result.states[-1]
+    lower, upper = final["cup1"].position, final["cup2"].position
+    assert abs(upper[0] - lower[0]) < 0.005 and abs(upper[1] - lower[1]) < 0.005
+    assert 0.015 < upper[2] - lower[2] < 0.035
