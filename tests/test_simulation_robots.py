@@ -155,11 +155,6 @@ def _nest_plan(plan: GeometricPlan, upper: str, lower: str, nest: float) -> Geom
     return GeometricPlan(plan.initial, tuple(steps))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="ompl: the held cup is not checked against the cup it is nested into during the free transit "
-    "(held_ignores), so the joint-space path sweeps it through the lower cup's rim before the straight lowering",
-)
 def test_justin_nests_a_cup_planned_by_the_ompl_planner_in_tray_d_without_slip() -> None:
     """The paper's tray D case in small: cup1 onto the tray where the nested 4-cup plan
     puts it, cup2 into it; the carried cup must come down into the lower one from above."""

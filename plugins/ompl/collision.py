@@ -310,6 +310,11 @@ class CollisionChecker:
         reach = self._shapes.radius[:, None] + np.linalg.norm(self._fixed_half, axis=1)
         self._fixed_reach = np.where(checked, reach * reach, -np.inf)
 
+    @property
+    def held_ignores(self) -> tuple[str, ...]:
+        """The obstacles the held object is not checked against."""
+        return self._held_ignores
+
     def with_obstacles(self, obstacles: Iterable[Obstacle]) -> CollisionChecker:
         """The same arm, held object and exclusions among other obstacles."""
         return CollisionChecker(self.kinematics, obstacles, held=self._held, held_ignores=self._held_ignores)

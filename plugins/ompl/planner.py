@@ -369,17 +369,20 @@ class OmplMotionPlanner:
 
     # --- move -------------------------------------------------------------------
 
-    def _holding_checker(self, plan: GeometricPlan, index: int, held: _Held) -> CollisionChecker:
+    def _holding_checker(
+        self, plan: GeometricPlan, index: int, held: _Held, exempt_ends: bool = True
+    ) -> CollisionChecker:
         """The checker for carrying ``held`` during step ``index``: the other objects at
-        their poses before the step, and the held one in the hand, not checked against
-        what it rests in or on at either end (a nested cup)."""
+        their poses before the step, and the held one in the hand; with ``exempt_ends``,
+        not checked against what it rests in or on at either end (a nested cup), which
+        only the straight lift and lowering may come close to."""
         before = dict(plan_state_before(plan, index))
         after = dict(plan.steps[index].state.poses)
         others = scene_obstacles(self.scene, before, skip=[held.name])
         obj = self.scene.object(held.name)
         margin = self.params.held_margin
         ignores = set()
-        for pose in (before[held.name], after[held.name]):
+        for pose in (before[held.name], after[held.name]) if exempt_ends else ():
             solid = object_solid(obj, pose, shrink=margin)
             ignores |= {o.name for o in others if _overlaps(solid, o)}
         local = object_solid(obj, Pose((0.0, 0.0, 0.0)), shrink=margin)
@@ -516,7 +519,13 @@ class OmplMotionPlanner:
         if isinstance(lift, Failure):
             raise StepFailure(lift)
         problems: list[Failure] = []
-        path = self._free_path(index, held.name, arm, checker, lift[-1], placed.lowering[0], problems)
+        transit = checker
+        if checker.held_ignores:
+            # Between the lift and the lowering the held cup must clear the cup it nests in.
+            strict = self._holding_checker(plan, index, held, exempt_ends=False)
+            if strict.valid(lift[-1])[0] and strict.valid(placed.lowering[0])[0]:
+                transit = strict
+        path = self._free_path(index, held.name, arm, transit, lift[-1], placed.lowering[0], problems)
         if path is None:
             raise StepFailure(problems[0])
         self._q[arm.name] = placed.q
