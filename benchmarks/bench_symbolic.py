@@ -14,16 +14,18 @@ of the repeats, in one warm process):
   the worker does per call: the problem file, the fork server's translate and
   search, the plan check and its states);
 * ``worker``: the planner as a run uses it, a client in this process of the planner
-  worker process: ``in_process`` plus the pipe round trip;
+  worker process: ``in_process`` plus the pipe round trip; ``cpu`` is the CPU time of such a
+  call in every process involved (main, worker, fork server and its child), which is its wall
+  time on an idle machine, and is less disturbed than the wall time by other work on the machine;
 
 and ``second``: the next plan through the worker (symbolic backtracking, which
 compiles the first plan's placement out; one cup has no second placement, so that
 call proves it ``exhausted``). ``start_to_first_plan`` is measured in a fresh process:
 from building the client (which starts the worker) to the first plan, the worker's
-imports, domain parse and fork server start included.
+imports, domain parse and fork server start included (and its CPU time).
 
 Targets (issue 8): ``worker`` at most 0.05 s for 1 cup and 0.08 s for 4 cups. The
-figures are printed as JSON on the last line.
+figures are printed as JSON on the last line (Linux: ``cpu`` reads ``/proc``).
 
     .venv/bin/python benchmarks/bench_symbolic.py [--repeats 10] [--cups 1 4 8]
 """
@@ -32,6 +34,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -44,7 +47,7 @@ from typing import Any
 
 from omegaconf import OmegaConf
 from tampkit_plugins.fast_downward import PLANNER
-from tampkit_plugins.fast_downward.client import PlannerClient
+from tampkit_plugins.fast_downward.client import PlannerClient, worker
 from tampkit_plugins.fast_downward.params import FastDownwardParams
 
 from tampkit import resources
@@ -78,6 +81,33 @@ def median_seconds(call: Callable[[], Any], repeats: int) -> float:
         call()
         times.append(time.perf_counter() - start)
     return statistics.median(times)
+
+
+def process_cpu_seconds(pid: int) -> float:
+    """CPU seconds of process ``pid`` and of the children it has waited for (``/proc``)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return sum(int(f) for f in fields[11:15]) / os.sysconf("SC_CLK_TCK")
+
+
+def cpu_per_call(call: Callable[[], Any], repeats: int, pids: Callable[[], list[int]]) -> float:
+    """The mean CPU seconds of ``call``: this process's and those of the processes ``pids`` (the
+    worker, the fork servers, and through them the translate-and-search children), whose sum is
+    the call's wall time on an idle machine (the processes take turns)."""
+    call()
+
+    def total() -> float:
+        return time.process_time() + sum(process_cpu_seconds(pid) for pid in pids())
+
+    start = total()
+    for _ in range(repeats):
+        call()
+    return (total() - start) / repeats
+
+
+def worker_pids() -> list[int]:
+    """The planner worker and its children (its fork servers)."""
+    pid = worker().process.pid
+    return [pid, *map(int, Path(f"/proc/{pid}/task/{pid}/children").read_text().split())]
 
 
 def stock_call(problem: SymbolicProblem, params: FastDownwardParams) -> Callable[[], Any]:
@@ -122,16 +152,20 @@ def planner_call(planner: Any, problem: SymbolicProblem) -> Callable[[], Any]:
     return call
 
 
-def start_to_first_plan(cups: int) -> float:
-    """Seconds from building a client (the worker starts) to its first plan, in a fresh process."""
+def start_to_first_plan(cups: int) -> tuple[float, float]:
+    """Seconds from building a client (the worker starts) to its first plan, in a fresh
+    process: wall time, and the CPU time of the worker and its fork server by then (the worker's
+    critical path, which overlaps with the run's other setup)."""
     code = (
         "import sys, time; sys.path.insert(0, 'benchmarks'); import bench_symbolic as b; "
         f"problem = b.tray_problem({cups}); start = time.perf_counter(); "
         "planner = b.PlannerClient('fast_downward', b.PLANNER, b.FastDownwardParams(), check=problem); "
-        "assert planner.plan(b.SymbolicPlanRequest(problem)).plan is not None; print(time.perf_counter() - start)"
+        "assert planner.plan(b.SymbolicPlanRequest(problem)).plan is not None; "
+        "print(time.perf_counter() - start, sum(map(b.process_cpu_seconds, b.worker_pids())))"
     )
     run = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
-    return float(run.stdout.split()[-1])
+    wall, cpu = run.stdout.split()[-2:]
+    return float(wall), float(cpu)
 
 
 def main() -> None:
@@ -147,7 +181,7 @@ def main() -> None:
     in_process = FastDownwardPlanner(params)
     worker = PlannerClient("fast_downward", PLANNER, params)
     figures: dict[str, Any] = {"unit": "seconds", "targets": {f"{c} cups": t for c, t in TARGETS.items()}}
-    print(f"{'cups':>4} {'stock':>8} {'in_process':>10} {'worker':>8} {'second':>8}  second_outcome")
+    print(f"{'cups':>4} {'stock':>8} {'in_process':>10} {'worker':>8} {'cpu':>8} {'second':>8}  second_outcome")
     for cups in args.cups:
         problem = tray_problem(cups)
         first = worker.plan(SymbolicPlanRequest(problem)).plan
@@ -156,19 +190,28 @@ def main() -> None:
             "stock": median_seconds(stock_call(problem, params), max(3, args.repeats // 3)),
             "in_process": median_seconds(planner_call(in_process, problem), args.repeats),
             "worker": median_seconds(planner_call(worker, problem), args.repeats),
+            "worker_cpu": cpu_per_call(planner_call(worker, problem), args.repeats, worker_pids),
             "second": median_seconds(lambda p=problem, f=first: worker.plan(SymbolicPlanRequest(p, (f,))), 3),
             "second_outcome": "ok" if second.failure is None else second.failure.reason,
         }
         figures[str(cups)] = {k: round(v, 4) if isinstance(v, float) else v for k, v in row.items()}
         print(
-            f"{cups:4d} {row['stock']:8.3f} {row['in_process']:10.3f} {row['worker']:8.3f} {row['second']:8.3f}"
+            f"{cups:4d} {row['stock']:8.3f} {row['in_process']:10.3f} {row['worker']:8.3f} {row['worker_cpu']:8.3f}"
+            f" {row['second']:8.3f}"
             f"  {row['second_outcome']}",
             flush=True,
         )
     starts = [start_to_first_plan(1) for _ in range(args.starts)]
-    figures["start_to_first_plan"] = round(statistics.median(starts), 3)
-    print(f"worker start to first plan (1 cup, fresh process): {figures['start_to_first_plan']:.3f} s")
-    figures["meets_target"] = all(figures[str(c)]["worker"] <= t for c, t in TARGETS.items() if str(c) in figures)
+    figures["start_to_first_plan"] = round(statistics.median(w for w, _ in starts), 3)
+    figures["start_to_first_plan_cpu"] = round(statistics.median(c for _, c in starts), 3)
+    print(
+        f"worker start to first plan (1 cup, fresh process): {figures['start_to_first_plan']:.3f} s, "
+        f"CPU of the worker and its fork server {figures['start_to_first_plan_cpu']:.3f} s"
+    )
+    figures["meets_target"] = {
+        key: all(figures[str(c)][key] <= t for c, t in TARGETS.items() if str(c) in figures)
+        for key in ("worker", "worker_cpu")
+    }
     print(json.dumps(figures))
 
 
