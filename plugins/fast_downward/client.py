@@ -44,6 +44,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from tampkit_plugins.fast_downward.params import PlannerParams
+from tampkit_plugins.fast_downward.processes import stop_process
 from tampkit_plugins.fast_downward.protocol import Close, FrameReader, Open, Plan, Reply, frame, write
 from tampkit_plugins.fast_downward.results import planner_failure
 
@@ -156,17 +157,8 @@ class Worker:
 
 def _stop(process: subprocess.Popen[bytes], owner: int) -> None:
     """End the worker: closing its stdin ends it (and its fork servers); kill it if it does not."""
-    if owner != os.getpid():
-        return
-    if process.stdin is not None:
-        process.stdin.close()
-    try:
-        process.wait(timeout=2.0)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
-    if process.stdout is not None:
-        process.stdout.close()
+    if owner == os.getpid():
+        stop_process(process, grace=2.0)
 
 
 _current: Worker | None = None

@@ -35,11 +35,12 @@ from dataclasses import dataclass
 from enum import StrEnum
 from functools import cache
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 from tampkit_plugins.fast_downward.domain import DomainText
 from tampkit_plugins.fast_downward.evaluate import Step
 from tampkit_plugins.fast_downward.pddl import read_plan
+from tampkit_plugins.fast_downward.processes import stop_process
 
 STARTUP_SECONDS = 30.0
 """How long a fork server may take to import its translator (it needs about 0.1 s)."""
@@ -145,7 +146,7 @@ class ForkServer:
         )
         self._buffer = b""
         self._ready = False
-        self._finalizer = weakref.finalize(self, _stop, self._process)
+        self._finalizer = weakref.finalize(self, stop_process, self._process, 1.0)
 
     def _line(self, seconds: float) -> dict[str, Any] | None:
         """The server's next reply, or ``None`` if none comes within ``seconds``."""
@@ -192,20 +193,6 @@ class ForkServer:
         """End the server process now."""
         self._finalizer()
         self._process = None
-
-
-def _stop(process: subprocess.Popen[bytes]) -> None:
-    """End the fork server: closing its stdin ends it; kill it if it does not."""
-    stdin: IO[bytes] | None = process.stdin
-    if stdin is not None:
-        stdin.close()
-    try:
-        process.wait(timeout=1.0)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
-    if process.stdout is not None:
-        process.stdout.close()
 
 
 _servers: dict[Toolchain, ForkServer] = {}
