@@ -36,7 +36,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "data"))
 from motion_plans import TRAY_PLACES, TRAY_TOP, load, tray_plan
 from tampkit_plugins.ompl import build
-from tampkit_plugins.ompl.collision import CollisionChecker, adjacent_pairs, scene_obstacles
+from tampkit_plugins.ompl.collision import CollisionChecker, adjacent_pairs, scene_obstacles, self_collision_pairs
 from tampkit_plugins.ompl.grasps import top_grasps
 from tampkit_plugins.ompl.ik import solve_ik
 from tampkit_plugins.ompl.params import OmplParams
@@ -78,12 +78,7 @@ class NaiveChecker:
                 static.append((link, fcl.CollisionObject(geometry, fcl.Transform(world[:3, :3], world[:3, 3]))))
         excluded = adjacent_pairs(model)
         names = [s[0] for s in self.shapes]
-        self.pairs = [
-            (i, j)
-            for i in range(len(names))
-            for j in range(i + 1, len(names))
-            if names[i] != names[j] and frozenset((names[i], names[j])) not in excluded
-        ]
+        self.pairs = self_collision_pairs(names, excluded)
         self.static_pairs = [
             (i, obj) for i, name in enumerate(names) for link, obj in static if frozenset((name, link)) not in excluded
         ]

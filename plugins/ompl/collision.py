@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import weakref
 from collections.abc import Iterable, Sequence
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass
 
 import fcl
@@ -88,6 +89,17 @@ def _rigid_groups(model: RobotModel) -> dict[str, str]:
         joint = model.parent_joint[link]
         group[link] = group[joint.parent] if joint.type == "fixed" else link
     return group
+
+
+def self_collision_pairs(names: Sequence[str], excluded: AbstractSet[frozenset[str]]) -> list[tuple[int, int]]:
+    """The index pairs of robot shapes to check against each other: shapes of
+    different links, where the two links are not an ``excluded`` pair."""
+    return [
+        (i, j)
+        for i in range(len(names))
+        for j in range(i + 1, len(names))
+        if names[i] != names[j] and frozenset((names[i], names[j])) not in excluded
+    ]
 
 
 def adjacent_pairs(model: RobotModel) -> set[frozenset[str]]:
@@ -224,12 +236,7 @@ class _ArmSolids:
         self.static_centre = np.einsum("kij,kj->ki", world[:, :3, :3], self.static.box_centre) + world[:, :3, 3]
         excluded = adjacent_pairs(model)
         names = self.moving.names
-        self.pairs = [
-            (i, j)
-            for i in range(len(names))
-            for j in range(i + 1, len(names))
-            if names[i] != names[j] and frozenset((names[i], names[j])) not in excluded
-        ]
+        self.pairs = self_collision_pairs(names, excluded)
         self.static_pairs = [
             (i, k)
             for i, name in enumerate(names)
