@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Iterator, Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from enum import StrEnum
 from types import MappingProxyType
 from typing import Any
@@ -30,6 +30,14 @@ IDENTITY_ROTATION: Quaternion = (1.0, 0.0, 0.0, 0.0)
 
 def _frozen_mapping(items: Mapping[str, Any]) -> Mapping[str, Any]:
     return MappingProxyType(dict(items))
+
+
+def _reduce_with_dicts(instance: Any) -> tuple[Any, tuple[Any, ...]]:
+    """How pickle rebuilds a frozen dataclass that holds read-only mappings
+    (which pickle cannot store): its class called with its fields' values,
+    the mappings as dicts."""
+    values = (getattr(instance, item.name) for item in fields(instance))
+    return type(instance), tuple(dict(value) if isinstance(value, MappingProxyType) else value for value in values)
 
 
 @dataclass(frozen=True)
@@ -98,6 +106,8 @@ class GeometricState:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "poses", _frozen_mapping(self.poses))
+
+    __reduce__ = _reduce_with_dicts
 
     def __getitem__(self, name: str) -> Pose:
         return self.poses[name]
@@ -342,6 +352,8 @@ class Failure:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "details", _frozen_mapping(self.details))
+
+    __reduce__ = _reduce_with_dicts
 
     def to_dict(self) -> dict[str, Any]:
         return {

@@ -11,15 +11,12 @@ needed to read them), so the client never imports unified-planning.
 
 from __future__ import annotations
 
-import copyreg
-import io
 import os
 import pickle
 import select
 import struct
 import time
 from dataclasses import dataclass
-from types import MappingProxyType
 from typing import IO, Any
 
 from tampkit.components import SymbolicPlanRequest, SymbolicPlanResult, SymbolicProblem
@@ -69,28 +66,10 @@ class Reply:
     traceback: str = ""
 
 
-def _proxy(items: dict[Any, Any]) -> MappingProxyType[Any, Any]:
-    return MappingProxyType(items)
-
-
-def _reduce_proxy(mapping: MappingProxyType[Any, Any]) -> tuple[Any, ...]:
-    return _proxy, (dict(mapping),)
-
-
-_DISPATCH = {**copyreg.dispatch_table, MappingProxyType: _reduce_proxy}
-"""Failure details are read-only mappings, which pickle does not handle by itself."""
-
-
 def frame(message: Any) -> bytes:
     """``message`` as a frame."""
-    buffer = io.BytesIO()
-    buffer.write(b"\0" * _LENGTH.size)
-    pickler = pickle.Pickler(buffer, protocol=pickle.HIGHEST_PROTOCOL)
-    pickler.dispatch_table = _DISPATCH
-    pickler.dump(message)
-    data = buffer.getbuffer()
-    _LENGTH.pack_into(data, 0, len(data) - _LENGTH.size)
-    return bytes(data)
+    body = pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL)
+    return _LENGTH.pack(len(body)) + body
 
 
 def read(stream: IO[bytes]) -> Any | None:
