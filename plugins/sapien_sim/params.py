@@ -75,9 +75,9 @@ class SapienParams:
     gripper_force: float = 40.0
     gripper_seconds: float = 0.4
     grasp: str = "attach"
-    cup_walls: int = 16
+    cup_walls: int = 12
     cup_wall: float = 0.004
-    nest_offset: float = 0.027
+    nest_offset: float = 0.025
     position_tolerance: float = 0.03
     max_tilt: float = 0.35
     fall_drop: float = 0.03
