@@ -55,6 +55,7 @@ TARGET_PER_CUP_S = {"kuka": 0.05, "justin": 0.08}
 UNIFORM = {
     "timestep": 1 / 240,
     "object_timestep": 1 / 240,
+    "near_timestep": 1 / 240,
     "robot_timestep": 1 / 240,
     "contact_interval": 1 / 120,
     "robot_solver_position_iterations": 16,
@@ -66,6 +67,7 @@ OTHER_SETTINGS = {
     "sapien_defaults": {
         "timestep": 0.01,
         "object_timestep": 0.01,
+        "near_timestep": 0.01,
         "robot_timestep": 0.01,
         "solver_position_iterations": 10,
         "solver_velocity_iterations": 1,
@@ -74,6 +76,7 @@ OTHER_SETTINGS = {
     "fine_step": {
         "timestep": 0.001,
         "object_timestep": 0.001,
+        "near_timestep": 0.001,
         "robot_timestep": 0.001,
         "solver_position_iterations": 10,
         "solver_velocity_iterations": 1,

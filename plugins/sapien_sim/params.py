@@ -12,12 +12,13 @@ class SapienParams:
     Physics: a PhysX step is ``timestep`` long while the robot is within
     contact offset of an object it does not hold and some object's centre
     moves faster than ``impact_speed`` (a knock); ``object_timestep`` long while
-    the robot is that near one (closes on it) or such an object moves by
-    itself (falls, slides, tips, nests); short enough that a hand moves at most
-    ``near_travel`` per step while it is (or at its speed may soon be)
-    within ``near_distance`` of one; and ``robot_timestep`` long while only
-    the robot and what it holds move in free space (see
-    :mod:`tampkit_plugins.sapien_sim.pace`). ``solver_position_iterations``
+    such an object moves (falls, slides, tips, nests, is pushed by the
+    fingers); ``near_timestep`` long while the robot is that near one and
+    every object is at rest (fingers on or opening off a still cup); short
+    enough that a hand moves at most ``near_travel`` per step while it is
+    (or at its speed may soon be) within ``near_distance`` of one; and
+    ``robot_timestep`` long while only the robot and what it holds move in
+    free space (see :mod:`tampkit_plugins.sapien_sim.pace`). ``solver_position_iterations``
     and ``solver_velocity_iterations`` set the contact solver's effort per
     step for the objects (and for the robot while it holds or touches one);
     ``robot_solver_position_iterations`` and
@@ -62,6 +63,7 @@ class SapienParams:
 
     timestep: float = 1.0 / 240.0
     object_timestep: float = 1.0 / 120.0
+    near_timestep: float = 1.0 / 60.0
     robot_timestep: float = 1.0 / 30.0
     near_distance: float = 0.01
     near_travel: float = 0.005
