@@ -7,7 +7,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 from tampkit_plugins.sapien_sim.params import SapienParams
 
 from tampkit.model import GeometricState, Pose
@@ -24,9 +23,9 @@ class PoseProblem:
 
 
 def up_axis(pose: Pose) -> np.ndarray:
-    """The object's z axis in the world."""
+    """The object's z axis in the world (the third column of its rotation matrix)."""
     w, x, y, z = pose.orientation
-    return Rotation.from_quat([x, y, z, w]).apply([0.0, 0.0, 1.0])
+    return np.array([2.0 * (x * z + w * y), 2.0 * (y * z - w * x), 1.0 - 2.0 * (x * x + y * y)])
 
 
 def tilt_between(a: Pose, b: Pose) -> float:

@@ -45,6 +45,7 @@ class ContactWatch:
         self._distance = distance
         self._static = static_names
         self._dynamic = frozenset(world.bodies.values())
+        self._pairs: dict[tuple[physx.PhysxCollisionShape, ...], tuple[str, str, bool]] = {}
         self.robot_near_object = False
         """Whether, at the last look, a robot link was within contact offset of a
         movable object other than the one in the gripper (PhysX pairs them there)."""
@@ -78,13 +79,11 @@ class ContactWatch:
                 near = near or (a in dynamic and a is not in_hand)
             elif held is None or (a is not held and b is not held):
                 continue
+            name_a, name_b, exempt = self._pair(contact)
+            if exempt or rules.permits(name_a, name_b):
+                continue
             separation = min(p.separation for p in contact.points)
-            if separation >= self._distance:
-                continue
-            name_a, name_b = self._name(contact, 0), self._name(contact, 1)
-            if rules.permits(name_a, name_b) or self._mounted_on_static(contact, name_a, name_b):
-                continue
-            if worst is None or -separation > worst.depth:
+            if separation < self._distance and (worst is None or -separation > worst.depth):
                 worst = Contact(name_a, name_b, max(0.0, -float(separation)))
         self.robot_near_object = near
         return worst
@@ -96,7 +95,14 @@ class ContactWatch:
             return self._world.shape_names[contact.shapes[side]]
         return self._world.names[body]
 
-    def _mounted_on_static(self, contact: physx.PhysxContact, name_a: str, name_b: str) -> bool:
-        mounted = self._world.mounted
-        first, second = contact.shapes
-        return (first in mounted and name_b in self._static) or (second in mounted and name_a in self._static)
+    def _pair(self, contact: physx.PhysxContact) -> tuple[str, str, bool]:
+        """The names of the two sides of a contact, and whether it is a link fixed to
+        the world touching the static scene (remembered per pair of shapes)."""
+        shapes = tuple(contact.shapes)
+        known = self._pairs.get(shapes)
+        if known is None:
+            name_a, name_b = self._name(contact, 0), self._name(contact, 1)
+            mounted, first, second = self._world.mounted, shapes[0], shapes[1]
+            exempt = (first in mounted and name_b in self._static) or (second in mounted and name_a in self._static)
+            known = self._pairs[shapes] = (name_a, name_b, exempt)
+        return known

@@ -7,6 +7,7 @@ wall when its bottom is ``nest_offset`` above the lower cup's bottom.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -109,8 +110,9 @@ def solid_parts(obj: WorldObject) -> tuple[Part, ...]:
     return (BoxPart((0.0, 0.0, sz / 2), (1.0, 0.0, 0.0, 0.0), (sx / 2, sy / 2, sz / 2)),)
 
 
+@functools.lru_cache(maxsize=256)
 def object_parts(obj: WorldObject, *, walls: int, wall: float, nest_offset: float) -> tuple[Part, ...]:
-    """The collision parts of any scene object."""
+    """The collision parts of any scene object (worked out once per object and cup design)."""
     if obj.shape is Shape.CUP:
         return cup_parts(cup_profile(obj.size, walls=walls, wall=wall, nest_offset=nest_offset), nest_offset)
     return solid_parts(obj)

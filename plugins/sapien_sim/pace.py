@@ -38,7 +38,10 @@ class Pace:
         self._near = params.near_distance
         self._travel = params.near_travel
         self._judged_at = -math.inf
-        self._last_hands: list[FloatArray] = []
+        self._last_hands: list[list[float]] = []
+        self._asleep: dict[physx.PhysxRigidDynamicComponent, list[float]] = {}
+        self.longest = self._coarse
+        """The longest step this pace takes."""
         self.quiet = False
         """Whether the centre of every object but the held one was at rest when last judged."""
 
@@ -46,31 +49,44 @@ class Pace:
         """The length of the step that starts at ``time`` while ``held`` is in the
         gripper; ``near`` tells whether the robot is within contact offset of another object."""
         elapsed, self._judged_at = time - self._judged_at, time
-        bodies = [(body, reach) for name, body, reach in self._bodies if name != held and not body.kinematic]
-        fastest = max((self._speed(body) for body, _ in bodies), default=0.0)
+        bodies = [
+            (body, reach, body.is_sleeping) for name, body, reach in self._bodies if name != held and not body.kinematic
+        ]
+        fastest = max((math.hypot(*body.linear_velocity) for body, _, asleep in bodies if not asleep), default=0.0)
         self.quiet = fastest < self._rest_speed
         if near and fastest >= self._impact_speed:
             return self._touching
         step = self._fine if not self.quiet else self._near_still if near else self._coarse
         return min(step, self._step_near_hands(bodies, elapsed))
 
-    def _step_near_hands(self, bodies: list[tuple[physx.PhysxRigidDynamicComponent, float]], elapsed: float) -> float:
+    def _step_near_hands(
+        self, bodies: list[tuple[physx.PhysxRigidDynamicComponent, float, bool]], elapsed: float
+    ) -> float:
         """The longest step in which no hand that is near one of ``bodies`` (within
         ``near_distance`` of its reach, or going to be within two long steps at the
         speed it went in the last step) goes farther than ``near_travel``."""
-        hands = self._hands()
+        hands = [hand.tolist() for hand in self._hands()]
         last, self._last_hands = self._last_hands, hands
-        gone = [math.dist(now, before) for now, before in zip(hands, last or hands, strict=True)]
+        moving = [
+            (hand, travel)
+            for hand, before in zip(hands, last or hands, strict=True)
+            if (travel := math.dist(hand, before)) > 0.0
+        ]
+        if not moving:
+            return self._coarse
+        centres = [(self._centre(body, asleep), reach + self._near) for body, reach, asleep in bodies]
         step = self._coarse
-        for hand, travel in zip(hands, gone, strict=True):
+        for hand, travel in moving:
             ahead = 2 * self._coarse * travel / elapsed
-            if travel > 0.0 and any(
-                math.dist(hand, body.entity_pose.p) < reach + self._near + ahead for body, reach in bodies
-            ):
+            if any(math.dist(hand, centre) < near + ahead for centre, near in centres):
                 step = min(step, max(self._touching, self._travel * elapsed / travel))
         return step
 
-    @staticmethod
-    def _speed(body: physx.PhysxRigidDynamicComponent) -> float:
-        """How fast the centre of mass of ``body`` moves (0 while it sleeps)."""
-        return 0.0 if body.is_sleeping else math.hypot(*body.linear_velocity)
+    def _centre(self, body: physx.PhysxRigidDynamicComponent, asleep: bool) -> list[float]:
+        """Where the frame of ``body`` is (remembered while it sleeps, when it cannot move)."""
+        if not asleep:
+            self._asleep.pop(body, None)
+            return body.entity_pose.p.tolist()
+        if body not in self._asleep:
+            self._asleep[body] = body.entity_pose.p.tolist()
+        return self._asleep[body]

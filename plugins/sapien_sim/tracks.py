@@ -20,14 +20,17 @@ class TrackRecorder:
 
     def sample(self, time: float) -> None:
         """Record the poses at ``time`` (once per instant); a body that has not
-        moved keeps the same :class:`Pose` object."""
+        moved (or sleeps) keeps the same :class:`Pose` object."""
         if self._times and time <= self._times[-1]:
             return
         self._times.append(time)
         for name, body in self._world.bodies.items():
+            poses = self._poses[name]
+            if poses and body.is_sleeping and not body.kinematic:
+                poses.append(poses[-1])
+                continue
             pose = body.entity_pose
             raw = (pose.p.tolist(), pose.q.tolist())
-            poses = self._poses[name]
             if raw != self._raw.get(name):
                 self._raw[name] = raw
                 poses.append(Pose(tuple(raw[0]), tuple(raw[1])))
