@@ -18,7 +18,9 @@ class SapienParams:
     enough that a hand moves at most ``near_travel`` per step while it is
     (or at its speed may soon be) within ``near_distance`` of one; and
     ``robot_timestep`` long while only the robot and what it holds move in
-    free space (see :mod:`tampkit_plugins.sapien_sim.pace`). ``solver_position_iterations``
+    free space (see :mod:`tampkit_plugins.sapien_sim.pace`). A step ends at
+    each waypoint of a trajectory where spanning it would cut the corner by
+    more than ``corner_tolerance`` (radians, or metres) in some joint. ``solver_position_iterations``
     and ``solver_velocity_iterations`` set the contact solver's effort per
     step for the objects (and for the robot while it holds or touches one);
     ``robot_solver_position_iterations`` and
@@ -67,6 +69,7 @@ class SapienParams:
     robot_timestep: float = 1.0 / 30.0
     near_distance: float = 0.01
     near_travel: float = 0.005
+    corner_tolerance: float = 0.001
     solver_position_iterations: int = 16
     solver_velocity_iterations: int = 2
     robot_solver_position_iterations: int = 4
