@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import fake_plugin
 import numpy as np
+import pytest
 from fake_plugin import FAKE_OVERRIDES
 from omegaconf import OmegaConf
-from tampkit_plugins.report.pictures import placement_heatmap
+from PIL import Image
+from tampkit_plugins.report.pictures import DPI, Canvas, placement_heatmap
 
 from tampkit import testing
 from tampkit.loading import scene_from_config
@@ -45,3 +47,24 @@ def test_output_options_turn_the_files_off(tmp_path):
     )
     assert (tmp_path / "result.json").exists()
     assert not (tmp_path / "pictures").exists() and not (tmp_path / "plan.html").exists()
+
+
+@pytest.mark.parametrize("heatmaps", [False, True])
+def test_each_picture_is_the_whole_figure_drawn(tmp_path, heatmaps):
+    overrides = [*FAKE_OVERRIDES, "output.pictures=false", "output.animation=false"]
+    result = testing.run(overrides, plugins={"fake": fake_plugin})
+    scene = scene_from_config(OmegaConf.to_container(testing.compose(overrides).scene))
+    states = [result.geometric_plan.initial, *(step.state for step in result.geometric_plan.steps)]
+    model = fake_plugin.FakePredicates(None)
+    canvas = Canvas(scene, states, heatmaps=heatmaps)
+    for index in (0, 2, len(states) - 1):
+        state = states[index]
+        heatmap = (
+            placement_heatmap(model, scene, state, result.symbolic_plan.states[index], "cup1") if heatmaps else None
+        )
+        canvas.draw(state, f"state {index}", tmp_path / f"{index}.png", heatmap)
+        whole = Canvas(scene, states, heatmaps=heatmaps)
+        whole.place(state, f"state {index}", heatmap)
+        whole.figure.savefig(tmp_path / f"{index}_whole.png", dpi=DPI)
+        pixels, expected = (np.asarray(Image.open(tmp_path / name)) for name in (f"{index}.png", f"{index}_whole.png"))
+        np.testing.assert_array_equal(pixels, expected)

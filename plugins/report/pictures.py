@@ -5,9 +5,11 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import matplotlib.image
 import numpy as np
 import numpy.typing as npt
 from matplotlib.artist import Artist
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.cm import ScalarMappable
 from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
@@ -21,16 +23,22 @@ from tampkit.model import GeometricPlan, GeometricState, PrimitiveKind, Scene, S
 Heatmap = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], str]
 """x values, y values, probabilities (len(y), len(x)) and what they are the probability of."""
 
+DPI = 110
+GRID = {"alpha": 0.3}
+
 
 class Canvas:
     """One figure with a top and a side view, drawn again for each state of a
-    plan: the axes, ticks and layout are made once, and only the objects (and
-    a heatmap) change from picture to picture. ``bounds`` are the states whose
-    objects the views must show; ``heatmaps`` adds a colour bar for them."""
+    plan: the axes, ticks and labels are laid out and rendered once, and each
+    picture renders only what changes (the objects, a heatmap, the titles) over
+    that, in the order a whole draw would, so each PNG is the figure's own.
+    ``bounds`` are the states whose objects the views must show; ``heatmaps``
+    adds a colour bar for them."""
 
     def __init__(self, scene: Scene, bounds: list[GeometricState], heatmaps: bool = False) -> None:
         self.scene = scene
-        self.figure = Figure(figsize=(11, 4.2))
+        self.figure = Figure(figsize=(11, 4.2), dpi=DPI)
+        self._agg = FigureCanvasAgg(self.figure)
         ratios = [1.25, 1, 0.05] if heatmaps else [1.25, 1]
         axes = self.figure.subplots(1, len(ratios), gridspec_kw={"width_ratios": ratios})
         self.top, self.side = axes[0], axes[1]
@@ -45,16 +53,57 @@ class Canvas:
         self.side.set(ylabel="z (m)", title="side view (from -y)")
         for view in (self.top, self.side):
             view.set_aspect("equal")
-            view.grid(alpha=0.3)
+            view.grid(**GRID)
         self._colour_bar = None
         if heatmaps:
             mappable = ScalarMappable(Normalize(0.0, 1.0), "viridis")
             self._colour_bar = self.figure.colorbar(mappable, cax=axes[2])
         self.figure.subplots_adjust(left=0.06, right=0.94 if heatmaps else 0.98, bottom=0.12, top=0.86, wspace=0.25)
+        self._background: object | None = None
+        self._overlays: list[Artist] = []
+
+    def _render_background(self) -> None:
+        """Render the figure without objects once, and keep the pixels, and what a whole
+        draw renders above the objects: the grid lines and frames of the views and the
+        colour bar's label (which changes from picture to picture)."""
+        fixed: list[Artist] = [spine for view in (self.top, self.side) for spine in view.spines.values()]
+        if self._colour_bar is not None:
+            fixed.append(self._colour_bar.ax.yaxis.label)
+        for artist in fixed:
+            artist.set_visible(False)
+        for view in (self.top, self.side):
+            view.grid(False)
+        self._agg.draw()
+        self._background = self._agg.copy_from_bbox(self.figure.bbox)
+        for artist in fixed:
+            artist.set_visible(True)
+        grid_lines: list[Artist] = []
+        for view in (self.top, self.side):
+            view.grid(**GRID)
+            for axis in (view.xaxis, view.yaxis):
+                grid_lines += [tick.gridline for tick in axis.get_major_ticks(len(axis.get_majorticklocs()))]
+        self._overlays = [*grid_lines, *fixed]
 
     def draw(self, state: GeometricState, title: str, path: Path, heatmap: Heatmap | None = None) -> Path:
         """Write the picture of ``state`` as a PNG at ``path``; with ``heatmap``,
         the top view shows that probability map under outlines of the objects."""
+        if self._background is None:
+            self._render_background()
+        *drawn, heading = self.place(state, title, heatmap)
+        self._agg.restore_region(self._background)
+        renderer = self._agg.get_renderer()
+        for artist in sorted([*drawn, *self._overlays], key=lambda a: a.get_zorder()):
+            artist.draw(renderer)
+        heading.draw(renderer)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        matplotlib.image.imsave(path, self._agg.buffer_rgba(), dpi=DPI, pil_kwargs={"compress_level": 1})
+        for artist in drawn:
+            artist.remove()
+        return path
+
+    def place(self, state: GeometricState, title: str, heatmap: Heatmap | None = None) -> list[Artist]:
+        """Add the objects of ``state`` (over ``heatmap``) to the views and set the
+        figure's title; return what was added, the title last."""
         drawn: list[Artist] = []
         if heatmap is not None:
             xs, ys, probabilities, label = heatmap
@@ -78,12 +127,7 @@ class Canvas:
                 label = self.top.annotate(obj.name, pose.position[:2], ha="center", va="center", fontsize=7)
                 label.set_color("white")
                 drawn.append(label)
-        self.figure.suptitle(f"{self.scene.name}: {title}")
-        path.parent.mkdir(parents=True, exist_ok=True)
-        self.figure.savefig(path, dpi=110, pil_kwargs={"compress_level": 1})
-        for artist in drawn:
-            artist.remove()
-        return path
+        return [*drawn, self.figure.suptitle(f"{self.scene.name}: {title}")]
 
 
 def draw_state(scene: Scene, state: GeometricState, title: str, path: Path, heatmap: Heatmap | None = None) -> Path:
