@@ -39,7 +39,7 @@ class Reporter:
         self._scene = run.scene
         self._options = dict(run.output)
         self._model = run.predicates
-        wanted = [module for option, module in DRAWING_MODULES if self._options.get(option, True)]
+        wanted = [name for option, modules in DRAWING_MODULES if self._options.get(option, True) for name in modules]
         if run.output_dir is not None and wanted:
             threading.Thread(target=_import, args=(wanted,), name="tampkit-report-import", daemon=True).start()
 
@@ -59,10 +59,14 @@ class Reporter:
             animate_plan(self._scene, result.geometric_plan, output_dir / "plan.html")
 
 
-DRAWING_MODULES = (("pictures", "tampkit_plugins.report.pictures"), ("animation", "tampkit_plugins.report.animation"))
-"""The modules each output option draws with; matplotlib's and plotly's
-imports take about half a second, so they start at run start, in a thread
-that runs while the planners wait on their worker processes and native code."""
+DRAWING_MODULES = (
+    ("pictures", ("tampkit_plugins.report.pictures",)),
+    ("animation", ("tampkit_plugins.report.animation", "plotly.io.json")),
+)
+"""The modules each output option draws with (plotly imports its JSON writer on
+first use); matplotlib's and plotly's imports take about half a second, so they
+start at run start, in a thread that runs while the planners wait on their
+worker processes and native code."""
 
 
 def _import(modules: list[str]) -> None:
