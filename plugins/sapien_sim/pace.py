@@ -82,7 +82,7 @@ class Pace:
         centres = [(self._centre(body, asleep), reach + self._near) for body, reach, asleep in bodies]
         step = self._coarse
         for hand, travel in moving:
-            ahead = 2 * self._coarse * travel / elapsed
+            ahead = 2 * min(self._coarse * travel / elapsed, self._free_travel)
             near = any(math.dist(hand, centre) < reach + ahead for centre, reach in centres)
             step = min(step, max(self._touching, (self._travel if near else self._free_travel) * elapsed / travel))
         return step
