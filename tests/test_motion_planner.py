@@ -25,6 +25,7 @@ from tampkit_plugins.ompl.grasps import top_grasps
 from tampkit_plugins.ompl.kinematics import ArmKinematics
 from tampkit_plugins.ompl.params import OmplParams
 from tampkit_plugins.ompl.planning import densify, shortcut
+from tampkit_plugins.ompl.transforms import pose_matrix
 
 from tampkit import testing
 from tampkit.components import ComponentContext, ComponentKind, MotionRequest, StageStatus
@@ -274,3 +275,58 @@ def test_a_seed_gives_the_same_plan(tray_result: Any) -> None:
     plan = tray_plan(scene, cups=1)
     first, second = (_planner(scene, robot).plan(MotionRequest(plan)) for _ in range(2))
     assert [s.trajectory for s in first.plan.steps] == [s.trajectory for s in second.plan.steps]
+
+
+def _clearances(planner: Any, result: Any, scene: Scene, obstacle: str) -> list[tuple[float, float]]:
+    """Per step, the smallest python-fcl distance from the arm's links, and from the held object
+    before it is lowered (``inf`` if none), to ``obstacle`` over the step's trajectory
+    interpolated at the planner's resolution."""
+    arm = planner.arms[0]
+    solid = object_solid(scene.object(obstacle), scene.initial.poses[obstacle])
+    target = _solid(solid.kind, solid.dims, solid.centre)
+    model, dof, lowering = arm.open.model, len(arm.spec.joints), planner.params.straight_steps
+
+    def distance(kind: str, dims: tuple[float, ...], transform: np.ndarray) -> float:
+        return float(fcl.distance(_solid(kind, dims, transform), target, fcl.DistanceRequest(), fcl.DistanceResult()))
+
+    smallest = []
+    for step in result.plan.steps:
+        rows = np.array(step.trajectory.waypoints)
+        links, held = [np.inf], [np.inf]
+        for grip, group in itertools.groupby(rows, key=lambda row: tuple(row[dof:])):
+            kinematics = arm.open.with_values(dict(zip(arm.spec.gripper_joints, grip, strict=True)))
+            q = densify(np.array(list(group))[:, :dof], planner.params.resolution)
+            frames = kinematics.forward(q)
+            for n in range(len(q)):
+                links += [
+                    distance(
+                        shape.kind, shape.dims, kinematics.link_transform(frames[n : n + 1], link)[0] @ shape.origin
+                    )
+                    for link in kinematics.moving_links
+                    for shape in model.shapes.get(link, ())
+                ]
+        if step.primitive.kind.value == "move":
+            local = object_solid(scene.object(step.action.args[0]), Pose((0.0, 0.0, 0.0)))
+            in_tool = pose_matrix(step.grasp.object_in_tool) @ local.centre
+            carried = densify(rows[: len(rows) - lowering, :dof], planner.params.resolution)
+            held += [distance(local.kind, local.dims, tool @ in_tool) for tool in arm.open.tool(carried)]
+        smallest.append((min(links), min(held)))
+    return smallest
+
+
+def test_every_motion_keeps_the_clearance_from_a_fixed_block_beside_the_place() -> None:
+    """A fixed block 5 mm beside where a cup is put down: the grasp, the carry, the lowering and
+    the release keep ``clearance`` from it, and so does the cup until it is lowered (the geometry
+    put it next to the block). Without the clearance the opened fingers touch the block."""
+    scene, robot = load("tray_a")
+    blocked = _with_obstacle(scene, "block", (0.05 + 0.04 + 0.005 + 0.05, 0.0, 0.74), (0.1, 0.1, 0.05))
+    plan = pick_and_place(blocked, {"cup3": Pose((0.05, 0.0, 0.74))})
+    clearance = OmplParams().clearance
+    planner = _planner(blocked, robot)
+    result = planner.plan(MotionRequest(plan))
+    assert result.status is StageStatus.OK, result.failure
+    kept = _clearances(planner, result, blocked, "block")
+    assert min(min(step) for step in kept) >= clearance - 1e-9, kept
+    bare = _planner(blocked, robot, clearance=0.0)
+    touching = _clearances(bare, bare.plan(MotionRequest(plan)), blocked, "block")
+    assert min(links for links, _held in touching) < clearance, touching

@@ -7,7 +7,7 @@ params:
   simplify_time: 0.02    # seconds of path shortcutting per motion
   shortcuts: 10          # deterministic shortcut attempts per path
   via_height: 0.12       # metres above the higher end for the via points tried before OMPL
-  clearance: 0.01        # metres kept from the movable objects a motion does not handle
+  clearance: 0.01        # metres kept, where possible, from the obstacles a motion does not handle
   resolution: 0.02       # radians between collision checks along an edge
   top_grasp_yaws: [0.0, 90.0, 45.0, 135.0]
   side_grasps: true

@@ -3,7 +3,7 @@ or holding, collision-aware IK, and straight Cartesian moves."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -112,6 +112,19 @@ class Arm:
         """Joint configurations (steps + 1, n) moving the tool in a straight line by
         ``offset`` (world, metres) from ``start`` at fixed orientation, or ``None``
         when that line leaves the reach, switches branch or collides."""
+        found = self.straight_by((checker,), start, offset, steps, resolution)
+        return None if found is None else found[0]
+
+    def straight_by(
+        self,
+        checkers: Sequence[CollisionChecker],
+        start: FloatArray,
+        offset: FloatArray,
+        steps: int,
+        resolution: float,
+    ) -> tuple[FloatArray, int] | None:
+        """:meth:`straight` free for the first of ``checkers`` that passes the whole line,
+        and that checker's index."""
         tool = self.open.tool(start)[0]
         targets = np.repeat(tool[None], steps, axis=0)
         targets[:, :3, 3] += np.linspace(1.0 / steps, 1.0, steps)[:, None] * offset
@@ -121,6 +134,8 @@ class Arm:
         path = np.vstack([start[None], q])
         if np.max(np.abs(np.diff(path, axis=0))) > MAX_STRAIGHT_JUMP:
             return None
-        if not checker.valid(densify(path, resolution)).all():
-            return None
-        return path
+        states = densify(path, resolution)
+        for index, checker in enumerate(checkers):
+            if checker.valid(states).all():
+                return path, index
+        return None

@@ -257,8 +257,10 @@ def _arm_solids(kinematics: ArmKinematics) -> _ArmSolids:
 class CollisionChecker:
     """Validity of arm configurations: joint limits, self-collision, the
     scene's ``obstacles`` and, if given, the ``held`` object (checked against
-    the obstacles not named in ``held_ignores`` and the robot links it does
-    not touch)."""
+    the robot links it does not touch and the obstacles not named in
+    ``held_ignores``: those of ``held_obstacles`` where given, which then
+    replace ``obstacles`` for the held object alone, as solids grown by
+    different margins do)."""
 
     def __init__(
         self,
@@ -267,9 +269,11 @@ class CollisionChecker:
         *,
         held: HeldObject | None = None,
         held_ignores: Iterable[str] = (),
+        held_obstacles: Iterable[Obstacle] | None = None,
     ) -> None:
         self.kinematics = kinematics
         self.obstacles = tuple(obstacles)
+        self.held_obstacles = None if held_obstacles is None else tuple(held_obstacles)
         self._held = held
         self._held_ignores = tuple(held_ignores)
         arm = _arm_solids(kinematics)
@@ -289,16 +293,16 @@ class CollisionChecker:
         self._pair_first, self._pair_second = pairs_array[:, 0], pairs_array[:, 1]
         self._pair_reach_squared = (shapes.radius[self._pair_first] + shapes.radius[self._pair_second]) ** 2
         self._obstacle_objects = [_fcl_object(o.kind, o.dims, o.centre) for o in self.obstacles]
-        self._set_fixed_bodies(arm.static_centre, static_pairs, None if held is None else set(held_ignores))
+        self._set_fixed_bodies(arm.static_centre, static_pairs)
 
-    def _set_fixed_bodies(
-        self, static_centre: FloatArray, static_pairs: list[tuple[int, int]], held_ignores: set[str] | None
-    ) -> None:
-        """The fixed bodies, the obstacles and then the robot's static shapes, with the
-        squared sphere distance below which each moving shape is tested against each
-        (never for the pairs that are not checked)."""
-        obstacles, static = self.obstacles, self._static
-        self._fixed_objects = self._obstacle_objects + static.objects
+    def _set_fixed_bodies(self, static_centre: FloatArray, static_pairs: list[tuple[int, int]]) -> None:
+        """The fixed bodies, the obstacles (the held object's own after them, if any) and then
+        the robot's static shapes, with the squared sphere distance below which each moving
+        shape is tested against each (never for the pairs that are not checked)."""
+        own = self.held_obstacles or ()
+        obstacles, static = self.obstacles + own, self._static
+        self._fixed_objects = self._obstacle_objects + [_fcl_object(o.kind, o.dims, o.centre) for o in own]
+        self._fixed_objects += static.objects
         self._fixed_names = [o.name for o in obstacles] + static.names
         centres = np.array([o.centre[:3, 3] for o in obstacles]).reshape(-1, 3)
         self._fixed_centre = np.concatenate([centres, static_centre])
@@ -307,11 +311,14 @@ class CollisionChecker:
         )
         self._fixed_half = np.concatenate([np.array([o.half_extents for o in obstacles]).reshape(-1, 3), static.half])
         self._fixed_squared = np.sum(self._fixed_centre**2, axis=1)
-        count = len(obstacles)
+        count, shared = len(obstacles), len(self.obstacles)
         checked = np.zeros((len(self._shapes.names), count + len(static.names)), dtype=bool)
-        checked[:, :count] = True
-        if held_ignores is not None:
-            checked[-1, :count] = [o.name not in held_ignores for o in obstacles]
+        checked[:, :shared] = True
+        if self._held is not None:
+            ignored = set(self._held_ignores)
+            held_checks = obstacles[shared:] if self.held_obstacles is not None else obstacles
+            checked[-1, :count] = False
+            checked[-1, count - len(held_checks) : count] = [o.name not in ignored for o in held_checks]
         for i, k in static_pairs:
             checked[i, count + k] = True
         reach = self._shapes.radius[:, None] + np.linalg.norm(self._fixed_half, axis=1)
@@ -322,9 +329,23 @@ class CollisionChecker:
         """The obstacles the held object is not checked against."""
         return self._held_ignores
 
-    def with_obstacles(self, obstacles: Iterable[Obstacle]) -> CollisionChecker:
-        """The same arm, held object and exclusions among other obstacles."""
-        return CollisionChecker(self.kinematics, obstacles, held=self._held, held_ignores=self._held_ignores)
+    @property
+    def holds(self) -> bool:
+        """Whether the checker has a held object."""
+        return self._held is not None
+
+    def with_obstacles(
+        self, obstacles: Iterable[Obstacle], held_obstacles: Iterable[Obstacle] | None = None
+    ) -> CollisionChecker:
+        """The same arm, held object and exclusions among other obstacles (and other
+        ``held_obstacles``: see the class)."""
+        return CollisionChecker(
+            self.kinematics,
+            obstacles,
+            held=self._held,
+            held_ignores=self._held_ignores,
+            held_obstacles=held_obstacles,
+        )
 
     def _shape_transforms(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Each shape's world transform (N, S, 4, 4) and its box's centre (N, S, 3)."""

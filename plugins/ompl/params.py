@@ -24,10 +24,13 @@ class OmplParams:
     ``via_height`` metres above the higher end (midway, above the goal, above
     both ends; 0: never).
     ``fixed_joints`` sets joints that are never planned (a torso), which
-    otherwise rest at 0 clipped to their limits. Free motions keep
-    ``clearance`` metres from the movable objects they do not handle (the
-    simulator counts a touch within a millimetre); where the start or goal is
-    closer than that, the motion is planned without it.
+    otherwise rest at 0 clipped to their limits. Every motion keeps
+    ``clearance`` metres from the obstacles, fixed or movable, that it does
+    not handle (the simulator counts a touch within a millimetre) wherever it
+    can: a grasp is chosen first among those whose approach, lifts, lowerings
+    and releases all keep it; the object in the hand is exempt, while lifted
+    or lowered, from what it stands on or next to; and a free motion whose
+    start or goal is closer than that is planned without it.
 
     Nesting: where a placement puts the held object into another one (their
     solids overlap there), the gripper keeps ``nest_clearance`` metres from

@@ -49,9 +49,30 @@ def _failure(reason: str, message: str, **details: Any) -> Failure:
 
 
 @dataclass(frozen=True)
+class _Checkers:
+    """A motion's collision checker, ``plain``, and the same keeping ``clearance`` from
+    the obstacles, ``padded``: the motion keeps the clearance wherever it can."""
+
+    plain: CollisionChecker
+    padded: CollisionChecker
+
+    def allowed(self, strict: bool) -> tuple[CollisionChecker, ...]:
+        """The padded checker, then, unless ``strict``, the plain one."""
+        return (self.padded,) if strict else (self.padded, self.plain)
+
+    def clear(self, solutions: list[FloatArray]) -> list[FloatArray]:
+        """Those of ``solutions`` that keep the clearance."""
+        if not solutions:
+            return solutions
+        keeps = self.padded.valid(np.array(solutions))
+        return [q for q, ok in zip(solutions, keeps, strict=True) if ok]
+
+
+@dataclass(frozen=True)
 class _Placement:
     q: FloatArray
     lowering: FloatArray  # from above the place down to it
+    clear: bool  # the lowering, the opening and the retreat keep the clearance
 
 
 @dataclass
@@ -208,22 +229,30 @@ class OmplMotionPlanner:
             if not checker.valid(start)[0]:
                 problems.append(self._start_in_collision(index, name, checker, start))
                 continue
+            checks = self._checkers(checker, name)
             candidates = self._candidates(name, poses[name], arm)
             seeds = self._seeds(arm, start)
             placements: dict[tuple[int, int], _Placement | Failure] = {}
+            outcomes: dict[int, IkOutcome] = {}
             reached, blocked, solved = False, set(), False
-            # IK for a few candidates at a time: the first that works ends the search.
-            for first in range(0, len(candidates), GRASP_BATCH):
-                batch = candidates[first : first + GRASP_BATCH]
-                outcome = arm.ik(checker, np.array([object_matrix @ g.tool_in_object for g in batch]), start, seeds)
-                reached |= any(outcome.reached)
-                blocked |= {b for pairs in outcome.collisions for _a, b in pairs}
-                for grasp, solutions in zip(batch, outcome.solutions, strict=True):
-                    solved |= bool(solutions)
-                    for q_grasp in solutions[:2]:
-                        found = self._try_grasp(plan, index, arm, checker, grasp, q_grasp, placements, problems)
-                        if found is not None:
-                            return found
+            # IK for a few candidates at a time: the first that works ends the search, first
+            # among the grasps whose every motion keeps the clearance, then among all.
+            for strict in (True, False):
+                for first in range(0, len(candidates), GRASP_BATCH):
+                    batch = candidates[first : first + GRASP_BATCH]
+                    if first not in outcomes:
+                        targets = np.array([object_matrix @ g.tool_in_object for g in batch])
+                        outcomes[first] = outcome = arm.ik(checker, targets, start, seeds)
+                        reached |= any(outcome.reached)
+                        blocked |= {b for pairs in outcome.collisions for _a, b in pairs}
+                    for grasp, solutions in zip(batch, outcomes[first].solutions, strict=True):
+                        solved |= bool(solutions)
+                        for q_grasp in (checks.clear(solutions) if strict else solutions)[:2]:
+                            found = self._try_grasp(
+                                plan, index, arm, checks, grasp, q_grasp, placements, strict, [] if strict else problems
+                            )
+                            if found is not None:
+                                return found
             if not solved:
                 problems.append(
                     _failure(
@@ -243,16 +272,17 @@ class OmplMotionPlanner:
         plan: GeometricPlan,
         index: int,
         arm: Arm,
-        checker: CollisionChecker,
+        checks: _Checkers,
         grasp: GraspCandidate,
         q_grasp: FloatArray,
         placements: dict[tuple[int, int], _Placement | Failure],
+        strict: bool,
         problems: list[Failure],
     ) -> tuple[Grasp, Trajectory] | None:
         """The grasp at ``q_grasp``, if the hand gets there, can put the object down at every
-        later move and lift it from there. The object sits in the hand the same way whichever
-        configuration reaches the grasp, so ``placements`` keeps each placement by (move
-        step, grasp)."""
+        later move and lift it from there (with ``strict``, each of these keeping the
+        clearance). The object sits in the hand the same way whichever configuration reaches
+        the grasp, so ``placements`` keeps each placement by (move step, grasp)."""
         params = self.params
         name = plan.steps[index].action.args[plan.steps[index].primitive.object_arg]
         laters = _later_moves(plan, index, name)
@@ -263,8 +293,8 @@ class OmplMotionPlanner:
             return None
         tool = arm.open.tool(q_grasp)[0]
         back = -tool[:3, 2] * params.approach_distance
-        retreat = arm.straight(checker, q_grasp, back, params.straight_steps, params.resolution)
-        if retreat is None:
+        approach = self._straight(arm, checks, q_grasp, back, strict)
+        if approach is None:
             problems.append(
                 _failure(
                     "ik_unreachable",
@@ -276,6 +306,7 @@ class OmplMotionPlanner:
                 )
             )
             return None
+        retreat = approach[0]
         object_in_tool = np.linalg.inv(tool) @ pose_matrix(plan_pose(plan, index, name))
         held = _Held(arm, name, grasp, object_in_tool)
         for later in laters:
@@ -286,14 +317,16 @@ class OmplMotionPlanner:
             if isinstance(placed, Failure):
                 problems.append(placed)
                 return None
+            if strict and not placed.clear:
+                return None
             held.placements[later] = placed
         if laters:
-            lift = self._lift(plan, laters[0], held, q_grasp)
+            lift = self._lift(plan, laters[0], held, q_grasp, strict=strict)
             if isinstance(lift, Failure):
                 problems.append(lift)
                 return None
             held.lifts[laters[0]] = lift
-        path = self._free_path(index, name, arm, checker, self._q[arm.name], retreat[-1], problems)
+        path = self._free_path(index, name, arm, checks, self._q[arm.name], retreat[-1], problems)
         if path is None:
             return None
         self._held = held
@@ -307,15 +340,14 @@ class OmplMotionPlanner:
         index: int,
         name: str,
         arm: Arm,
-        checker: CollisionChecker,
+        checks: _Checkers,
         start: FloatArray,
         goal: FloatArray,
         problems: list[Failure],
     ) -> FloatArray | None:
+        """A free motion from ``start`` to ``goal``, keeping the clearance where both ends do."""
         params = self.params
-        padded = self._padded(checker, name)
-        if padded.valid(np.vstack([start, goal])).all():
-            checker = padded
+        checker = checks.padded if checks.padded.valid(np.vstack([start, goal])).all() else checks.plain
         result = self.paths.plan(
             checker,
             start,
@@ -413,9 +445,10 @@ class OmplMotionPlanner:
                     self._grown_checker(checker, into),
                     self._grown_checker(release_checker, into),
                 )
-            found = self._put_down(
-                arm, checker, release_checker, arm.collision_free(checker, candidates, reached, reference), blocked
-            )
+            checks = self._checkers(checker, held.name, after[held.name])
+            releases = self._checkers(release_checker, held.name)
+            outcome = arm.collision_free(checker, candidates, reached, reference)
+            found = self._put_down(arm, checks, releases, outcome, blocked)
             if found is not None:
                 return found
         detail = f"; the gripper would hit {', '.join(sorted(blocked))}" if blocked else ""
@@ -434,28 +467,30 @@ class OmplMotionPlanner:
     def _put_down(
         self,
         arm: Arm,
-        checker: CollisionChecker,
-        release_checker: CollisionChecker,
+        checks: _Checkers,
+        releases: _Checkers,
         outcome: IkOutcome,
         blocked: set[str],
     ) -> _Placement | None:
         """The first placement of ``outcome`` from which the hand rises with the object and,
-        opened, retreats; what the gripper would hit goes into ``blocked``."""
+        opened, retreats, all keeping the clearance, else the first doing so at all; what
+        the gripper would hit goes into ``blocked``."""
         params = self.params
         blocked |= {b for _a, b in outcome.collisions[0]}
-        for q_place in outcome.solutions[0]:
-            up = np.array([0.0, 0.0, params.lift_distance])
-            rise = arm.straight(checker, q_place, up, params.straight_steps, params.resolution)
-            if rise is None:
-                continue
-            opened = release_checker.collisions(q_place)
-            if opened:
-                blocked |= {b for _a, b in opened}
-                continue
-            back = -arm.open.tool(q_place)[0, :3, 2] * params.approach_distance
-            if arm.straight(release_checker, q_place, back, params.straight_steps, params.resolution) is None:
-                continue
-            return _Placement(q_place, rise[::-1])
+        up = np.array([0.0, 0.0, params.lift_distance])
+        for strict in (True, False):
+            for q_place in checks.clear(outcome.solutions[0]) if strict else outcome.solutions[0]:
+                rise = self._straight(arm, checks, q_place, up, strict)
+                if rise is None:
+                    continue
+                opened = (releases.padded if strict else releases.plain).collisions(q_place)
+                if opened:
+                    blocked |= set() if strict else {b for _a, b in opened}
+                    continue
+                back = -arm.open.tool(q_place)[0, :3, 2] * params.approach_distance
+                if self._straight(arm, releases, q_place, back, strict) is None:
+                    continue
+                return _Placement(q_place, rise[0][::-1], strict)
         return None
 
     def _lift(
@@ -465,17 +500,18 @@ class OmplMotionPlanner:
         held: _Held,
         start: FloatArray,
         checker: CollisionChecker | None = None,
+        strict: bool = False,
     ) -> FloatArray | Failure:
         """The straight lift of ``held`` from ``start`` at the beginning of move step ``index``
-        (``checker``: that step's holding checker, if built)."""
-        params = self.params
+        (``checker``: that step's holding checker, if built), keeping the clearance where it
+        can (and else failing, with ``strict``)."""
         checker = checker or self._holding_checker(plan, index, held)
-        up = np.array([0.0, 0.0, params.lift_distance])
-        lift = held.arm.straight(checker, start, up, params.straight_steps, params.resolution)
+        checks = self._checkers(checker, held.name, plan_pose(plan, index, held.name))
+        lift = self._straight(held.arm, checks, start, np.array([0.0, 0.0, self.params.lift_distance]), strict)
         if lift is None:
             message = f"step {index}: {held.name} cannot be lifted straight up"
             return _failure("no_path", message, step=index, object=held.name, arm=held.arm.name)
-        return lift
+        return lift[0]
 
     def _containers(self, name: str, poses: dict[str, Pose]) -> list[str]:
         """The movable objects that ``name`` is inside at ``poses`` (their solids overlap,
@@ -525,7 +561,8 @@ class OmplMotionPlanner:
             strict = self._holding_checker(plan, index, held, exempt_ends=False)
             if strict.valid(lift[-1])[0] and strict.valid(placed.lowering[0])[0]:
                 transit = strict
-        path = self._free_path(index, held.name, arm, transit, lift[-1], placed.lowering[0], problems)
+        checks = self._checkers(transit, held.name)
+        path = self._free_path(index, held.name, arm, checks, lift[-1], placed.lowering[0], problems)
         if path is None:
             raise StepFailure(problems[0])
         self._q[arm.name] = placed.q
@@ -541,19 +578,20 @@ class OmplMotionPlanner:
         checker = CollisionChecker(arm.open, scene_obstacles(self.scene, poses))
         if not checker.valid(start)[0]:
             raise StepFailure(self._start_in_collision(index, held.name, checker, start))
+        checks = self._checkers(checker, held.name)
         back = -arm.open.tool(start)[0, :3, 2] * params.approach_distance
-        retreat = arm.straight(checker, start, back, params.straight_steps, params.resolution)
+        retreat = self._straight(arm, checks, start, back)
         if retreat is None:
             message = f"step {index}: the hand cannot retreat from {held.name}"
             raise StepFailure(_failure("no_path", message, step=index, object=held.name, arm=arm.name))
-        path = retreat
+        path = retreat[0]
         if len(self.arms) > 1:
             # Every arm but the one in use is planned around at its home: go back there.
             problems: list[Failure] = []
-            home = self._free_path(index, held.name, arm, checker, retreat[-1], arm.home, problems)
+            home = self._free_path(index, held.name, arm, checks, path[-1], arm.home, problems)
             if home is None:
                 raise StepFailure(problems[0])
-            path = np.vstack([retreat, home[1:]])
+            path = np.vstack([path, home[1:]])
         self._held = None
         self._q[arm.name] = path[-1]
         opened, closed = arm.spec.gripper_open, arm.spec.gripper_closed
@@ -561,12 +599,28 @@ class OmplMotionPlanner:
 
     # --- helpers ------------------------------------------------------------------
 
-    def _padded(self, checker: CollisionChecker, name: str) -> CollisionChecker:
-        """``checker`` with every movable object but ``name`` grown by ``clearance``."""
-        grow = self.params.clearance
-        movable = {o.name for o in self.scene.movable} - {name}
-        obstacles = [_grown(o, grow) if o.name in movable else o for o in checker.obstacles]
-        return checker.with_obstacles(obstacles)
+    def _straight(
+        self, arm: Arm, checks: _Checkers, start: FloatArray, offset: FloatArray, strict: bool = False
+    ) -> tuple[FloatArray, bool] | None:
+        """The straight move of :meth:`Arm.straight` keeping the clearance where it can (and
+        else none, with ``strict``), and whether it keeps it."""
+        params = self.params
+        found = arm.straight_by(checks.allowed(strict), start, offset, params.straight_steps, params.resolution)
+        return None if found is None else (found[0], found[1] == 0)
+
+    def _checkers(self, checker: CollisionChecker, name: str, rest: Pose | None = None) -> _Checkers:
+        """``checker`` and the same with the obstacles but ``name`` grown by ``clearance``.
+        Where the object in the hand moves from or to ``rest`` (a straight lift or lowering),
+        it keeps the clearance only from the obstacles it is not within the clearance of
+        there: what it stands on, or next to (the geometry put it there)."""
+        grow, margin = self.params.clearance, self.params.held_margin
+        grown = [o if o.name == name else _grown(o, grow) for o in checker.obstacles]
+        if not checker.holds:
+            return _Checkers(checker, checker.with_obstacles(grown))
+        near = None if rest is None else object_solid(self.scene.object(name), rest, shrink=-grow)
+        # The held object's solid is shrunk by held_margin: its obstacles grow by that too.
+        held = [o if near is not None and _overlaps(near, o) else _grown(o, grow + margin) for o in checker.obstacles]
+        return _Checkers(checker, checker.with_obstacles(grown, held))
 
     def _start_in_collision(self, index: int, name: str, checker: CollisionChecker, q: FloatArray) -> Failure:
         pairs = checker.collisions(q)
