@@ -26,8 +26,10 @@ def build(context: ComponentContext) -> BfgsOptimiser:
     from tampkit_plugins.bfgs.optimiser import BfgsOptimiser
 
     params = BfgsParams(**context.params)
-    if params.restarts < 1 or params.max_iterations < 1 or params.patience < 0:
-        raise InputError("optimiser.params: restarts and max_iterations must be at least 1, patience at least 0")
+    if min(params.restarts, params.max_iterations, params.evaluations) < 1 or params.patience < 0:
+        raise InputError(
+            "optimiser.params: restarts, max_iterations and evaluations must be at least 1, patience at least 0"
+        )
     if not 0.0 < params.target <= 1.0 or params.mask_scale <= 0 or not 0.0 < params.mask_limit < 1.0:
         raise InputError("optimiser.params: target must lie in (0, 1], mask_scale > 0, mask_limit in (0, 1)")
     if not (params.gradient_tolerance > 0 and params.time_limit > 0):

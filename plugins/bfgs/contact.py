@@ -66,39 +66,49 @@ class ContactPairs:
             np.array([p in nested for p in pairs], dtype=bool),
         )
 
+    def overlaps(self, positions: FloatArray) -> FloatArray:
+        """How deep (metres, at least 0) each pair interpenetrates, nesting aside: (..., n_pairs)
+        for positions (..., n_objects, 3), a batch of scenes at once."""
+        return np.maximum(self._candidates(positions)[0].min(axis=-1), 0.0)
+
+    def _candidates(self, positions: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Per pair the overlap along each axis that could part it ((..., n_pairs, 3): x, y and z,
+        or for two round objects the radial overlap twice and z), the horizontal offset of the first
+        from the second, its length, and the overlap's derivatives in the first's position."""
+        a, b = positions[..., self.first, :], positions[..., self.second, :]
+        delta = a[..., :2] - b[..., :2]
+        overlap_xy = self.half_first + self.half_second - np.abs(delta)
+        distance = np.maximum(np.hypot(delta[..., 0], delta[..., 1]), 1e-9)
+        overlap_round = self.half_first[:, 0] + self.half_second[:, 0] - distance
+        top_a, top_b = a[..., 2] + self.height_first, b[..., 2] + self.height_second
+        overlap_z = np.minimum(top_a, top_b) - np.maximum(a[..., 2], b[..., 2])
+        candidates = np.where(
+            self.round_pair[:, None],
+            np.stack([overlap_round, overlap_round, overlap_z], axis=-1),
+            np.concatenate([overlap_xy, overlap_z[..., None]], axis=-1),
+        )
+        d_z = (top_a < top_b).astype(float) - (a[..., 2] > b[..., 2]).astype(float)
+        return candidates, delta, distance, d_z
+
     def penalty(self, positions: FloatArray) -> tuple[float, FloatArray]:
         """Sum of squared interpenetration depths and its gradient (n_objects, 3)."""
         gradient = np.zeros_like(positions)
         if len(self.first) == 0:
             return 0.0, gradient
-        a, b = positions[self.first], positions[self.second]
-        delta = a[:, :2] - b[:, :2]
-        overlap_xy = self.half_first + self.half_second - np.abs(delta)
-        distance = np.maximum(np.hypot(delta[:, 0], delta[:, 1]), 1e-9)
-        overlap_round = self.half_first[:, 0] + self.half_second[:, 0] - distance
-        top_a, top_b = a[:, 2] + self.height_first, b[:, 2] + self.height_second
-        overlap_z = np.minimum(top_a, top_b) - np.maximum(a[:, 2], b[:, 2])
-        # d overlap / d position of the first object, per candidate axis.
-        d_xy = -np.sign(delta)
-        d_round = -delta / distance[:, None]
-        d_z = (top_a < top_b).astype(float) - (a[:, 2] > b[:, 2]).astype(float)
-        candidates = np.where(
-            self.round_pair[:, None],
-            np.column_stack([overlap_round, overlap_round, overlap_z]),
-            np.column_stack([overlap_xy, overlap_z]),
-        )
+        candidates, delta, distance, d_z = self._candidates(positions)
         axis = np.argmin(candidates, axis=1)
         depth = candidates[np.arange(len(axis)), axis]
+        # d overlap / d position of the first object, along the axis that parts the pair.
         direction = np.zeros((len(axis), 3))
         horizontal = axis < 2
         round_h = horizontal & self.round_pair
         box_h = horizontal & ~self.round_pair
-        direction[round_h, :2] = d_round[round_h]
-        direction[box_h, axis[box_h]] = d_xy[box_h, axis[box_h]]
+        direction[round_h, :2] = -delta[round_h] / distance[round_h, None]
+        direction[box_h, axis[box_h]] = -np.sign(delta[box_h, axis[box_h]])
         direction[~horizontal, 2] = d_z[~horizontal]
         # A nested cup has to stay above its nesting height and, inside the lower cup's walls,
         # on its axis within NEST_SLACK (a second term, horizontal).
-        nest_depth = b[:, 2] + NEST_RISE - a[:, 2]
+        nest_depth = positions[self.second, 2] + NEST_RISE - positions[self.first, 2]
         depth = np.where(self.nested, nest_depth, depth)
         direction[self.nested] = (0.0, 0.0, -1.0)
         depth = np.where(depth > 0, depth, 0.0)

@@ -72,8 +72,12 @@ class Evaluation:
 class ConditionalEvaluation(Protocol):
     """Evaluates fixed atoms at new values of their varying feature columns."""
 
-    def __call__(self, values: FloatArray) -> PredicateEvaluation:
-        """``Pr`` at ``values`` (N, k), gradients with respect to those values."""
+    def __call__(self, values: FloatArray, *, gradient: bool = True) -> PredicateEvaluation:
+        """``Pr`` at ``values`` (N, k), and if asked the gradients with respect to those values."""
+        ...
+
+    def at(self, atom: int, values: FloatArray) -> FloatArray:
+        """``log Pr`` of one atom at many values (Q, k) of its varying columns."""
         ...
 
 
@@ -119,6 +123,13 @@ class Objective:
         positions[self.placed] = np.asarray(variables).reshape(-1, 3) * POSITION_UNIT
         return positions
 
+    def positions_of(self, positions: Mapping[int, FloatArray]) -> FloatArray:
+        """Every object's position (n_objects, 3), those in ``positions`` (by index) set from it."""
+        every = self._positions.copy()
+        for i, position in positions.items():
+            every[i] = position
+        return every
+
     def variables(self, positions: Mapping[int, FloatArray]) -> FloatArray:
         """The variable vector placing each placed object at the given position."""
         return np.concatenate([np.asarray(positions[i]) / POSITION_UNIT for i in self.placed])
@@ -156,28 +167,45 @@ class Objective:
         grad[target] = factor[:, None] * offsets[last] / group.mask_sigmas[last]
         return values, log_mask, grad
 
+    def _terms(self, index: int, varying: FloatArray, gradient: bool) -> tuple[FloatArray, FloatArray | None]:
+        """Group ``index``'s log terms (``log Pr``, or ``log (1 - Pr)`` for a negated literal) at
+        ``varying`` and, if asked, their gradients with respect to those columns."""
+        group, fast = self.groups[index], self._fast[index]
+        if fast is not None:
+            evaluation = fast(varying, gradient=gradient)
+            grad_p, grad_not_p = evaluation.grad_log_p, evaluation.grad_log_not_p
+        else:
+            features = group.base.copy()
+            features[:, group.varying] = varying
+            evaluation = self.model.evaluate(group.predicate, features, gradient=gradient)
+            grad_p, grad_not_p = evaluation.grad_log_p, evaluation.grad_log_not_p
+            if grad_p is not None and grad_not_p is not None:
+                grad_p, grad_not_p = grad_p[:, group.varying], grad_not_p[:, group.varying]
+        log_terms = np.where(group.positive, evaluation.log_p, evaluation.log_not_p)
+        if grad_p is None or grad_not_p is None:
+            return log_terms, None
+        return log_terms, np.where(group.positive[:, None], grad_p, grad_not_p)
+
+    def literal_log_p(self, index: int, row: int, varying: FloatArray) -> FloatArray:
+        """``log Pr`` of literal ``row`` of group ``index`` at many values (Q, 3) of its varying
+        columns, for ranking candidates (the kde model's kept points only)."""
+        group, fast = self.groups[index], self._fast[index]
+        if fast is not None:
+            return fast.at(row, varying)
+        features = np.repeat(group.base[row : row + 1], len(varying), axis=0)
+        features[:, group.varying] = varying
+        log_p: FloatArray = self.model.evaluate(group.predicate, features).log_p
+        return log_p
+
     def __call__(self, variables: FloatArray) -> tuple[float, FloatArray]:
         """The objective value and its gradient with respect to ``variables``."""
         positions = self.positions(variables)
         total = 0.0
         gradient = np.zeros_like(positions)
-        for group, fast in zip(self.groups, self._fast, strict=True):
+        for index, group in enumerate(self.groups):
             varying = self._varying(group, positions)
-            if fast is not None:
-                evaluation = fast(varying)
-                assert evaluation.grad_log_p is not None and evaluation.grad_log_not_p is not None
-                grad_p, grad_not_p = evaluation.grad_log_p, evaluation.grad_log_not_p
-            else:
-                features = group.base.copy()
-                features[:, group.varying] = varying
-                evaluation = self.model.evaluate(group.predicate, features, gradient=True)
-                assert evaluation.grad_log_p is not None and evaluation.grad_log_not_p is not None
-                grad_p, grad_not_p = (
-                    evaluation.grad_log_p[:, group.varying],
-                    evaluation.grad_log_not_p[:, group.varying],
-                )
-            log_terms = np.where(group.positive, evaluation.log_p, evaluation.log_not_p)
-            grad = np.where(group.positive[:, None], grad_p, grad_not_p)
+            log_terms, grad = self._terms(index, varying, gradient=True)
+            assert grad is not None
             _, log_mask, mask_grad = self._masks(group, varying)
             grad = grad + mask_grad
             total -= float(log_terms.sum() + log_mask.sum())
@@ -190,17 +218,14 @@ class Objective:
         return total, (gradient[self.placed] * POSITION_UNIT).ravel()
 
     def evaluate(self, variables: FloatArray) -> Evaluation:
-        """The parts of the objective at ``variables`` (see :class:`Evaluation`), with the full model."""
+        """The parts of the objective at ``variables`` (see :class:`Evaluation`)."""
         positions = self.positions(variables)
         log_probability = masked = 0.0
         probabilities: dict[Literal, float] = {}
         masks: dict[Literal, float] = {}
-        for group in self.groups:
+        for index, group in enumerate(self.groups):
             varying = self._varying(group, positions)
-            features = group.base.copy()
-            features[:, group.varying] = varying
-            evaluation = self.model.evaluate(group.predicate, features)
-            log_terms = np.where(group.positive, evaluation.log_p, evaluation.log_not_p)
+            log_terms, _ = self._terms(index, varying, gradient=False)
             mask_values, log_mask, _ = self._masks(group, varying)
             log_probability += float(log_terms.sum())
             masked += float(log_terms.sum() + log_mask.sum())

@@ -14,20 +14,20 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import partial
-from typing import Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 import numpy.typing as npt
 from tampkit_plugins.bfgs.contact import ContactPairs, collisions
 from tampkit_plugins.bfgs.objective import Evaluation, LiteralGroup, Objective, constant_features
 from tampkit_plugins.bfgs.params import BfgsParams
-from tampkit_plugins.kde.labelling import Body, interpenetrate
 
 from tampkit.components import GeometryRequest, GeometryResult, PredicateModel, StageStatus
-from tampkit.features import TRANSLATION
 from tampkit.model import Failure, Literal, Pose, Stage, WorldObject
 from tampkit.timing import Deadline
+
+if TYPE_CHECKING:
+    from scipy.optimize import OptimizeResult
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -108,19 +108,20 @@ class BfgsOptimiser:
         from scipy.optimize import minimize
 
         own = Deadline.after(self.params.time_limit)
+        run = _Run(setup.objective, self.params.evaluations, -math.log(self.params.target), (own, request.deadline))
         since_valid = 0
         for attempt in range(1, self.params.restarts + 1):
-            if request.deadline.expired or own.expired or (best is not None and since_valid >= self.params.patience):
+            if run.over or (best is not None and since_valid >= self.params.patience):
                 break
             restarts = attempt
             start = setup.initial_variables(rng)
             result = minimize(
-                setup.objective,
+                run,
                 start,
                 jac=True,
                 method="BFGS",
                 options={"maxiter": self.params.max_iterations, "gtol": self.params.gradient_tolerance},
-                callback=partial(_stop_when_expired, (own, request.deadline)),
+                callback=run.callback,
             )
             candidate = setup.judge(result.x)
             since_valid += best is not None
@@ -138,7 +139,11 @@ class BfgsOptimiser:
         if best is not None:
             poses = setup.objective.poses(best.variables)
             return GeometryResult(StageStatus.OK, poses=poses, probability=math.exp(best.evaluation.log_probability))
-        details: dict[str, object] = {"restarts": restarts, "literals": [str(lit) for lit in request.literals]}
+        details: dict[str, object] = {
+            "restarts": restarts,
+            "evaluations": run.calls,
+            "literals": [str(lit) for lit in request.literals],
+        }
         if best_any is not None:
             details.update(
                 best_probability=math.exp(best_any.evaluation.log_probability),
@@ -150,14 +155,48 @@ class BfgsOptimiser:
             failure = Failure(Stage.GEOMETRY, "timeout", f"out of time after {restarts} restarts", details)
             return GeometryResult(StageStatus.TIMEOUT, failure=failure)
         reason = _describe(best_any)
-        spent = f"{restarts} restarts" + (f" (its time limit of {self.params.time_limit:g} s)" if own.expired else "")
+        spent = f"{restarts} restarts"
+        if run.spent:
+            spent += f" (its budget of {self.params.evaluations} evaluations)"
+        elif own.expired:
+            spent += f" (its time limit of {self.params.time_limit:g} s)"
         return _failure(f"no geometry for {', '.join(request.place)} after {spent}: {reason}", **details)
 
 
-def _stop_when_expired(deadlines: tuple[Deadline, ...], intermediate_result: object) -> None:
-    """A BFGS callback that ends the run (scipy keeps its last point) once a deadline passes."""
-    if any(deadline.expired for deadline in deadlines):
-        raise StopIteration
+class _Run:
+    """The objective as BFGS sees it, counting its evaluations against a request's budget.
+
+    As BFGS's callback it ends a run (scipy keeps its last point) once the objective is at
+    most ``stop`` (``-log`` of the target: the masked ``Pr(S|G)`` reaches it with next to no
+    interpenetration), once the budget is spent, or once a deadline passes.
+    """
+
+    def __init__(self, objective: Objective, evaluations: int, stop: float, deadlines: tuple[Deadline, ...]) -> None:
+        self.objective = objective
+        self.evaluations = evaluations
+        self.stop = stop
+        self.deadlines = deadlines
+        self.calls = 0
+
+    def __call__(self, variables: FloatArray) -> tuple[float, FloatArray]:
+        """The objective and its gradient at ``variables``."""
+        self.calls += 1
+        return self.objective(variables)
+
+    @property
+    def spent(self) -> bool:
+        """Whether the evaluation budget is used up."""
+        return self.calls >= self.evaluations
+
+    @property
+    def over(self) -> bool:
+        """Whether the request must stop: its budget spent or a deadline passed."""
+        return self.spent or any(deadline.expired for deadline in self.deadlines)
+
+    def callback(self, intermediate_result: OptimizeResult) -> None:
+        """Called by BFGS after each iteration."""
+        if intermediate_result.fun <= self.stop or self.over:
+            raise StopIteration
 
 
 def _describe(candidate: _Candidate | None) -> str:
@@ -174,6 +213,18 @@ def _describe(candidate: _Candidate | None) -> str:
 
 
 @dataclass(frozen=True)
+class _Anchor:
+    """A positive literal placing object ``i`` relative to object ``j``: the translations
+    ``p_i - p_j`` of its predicate's positive examples with this pair's object sizes, and
+    where the objective holds it (its group and row)."""
+
+    j: int
+    translations: FloatArray
+    group: int
+    row: int
+
+
+@dataclass(frozen=True)
 class _Setup:
     """Everything derived once per request: the objective, the anchors for initial estimates, the FCL inputs."""
 
@@ -184,7 +235,8 @@ class _Setup:
     placed: tuple[int, ...]
     nested: frozenset[tuple[int, int]]
     objective: Objective
-    anchors: dict[int, list[tuple[str, int]]]
+    contacts: ContactPairs
+    anchors: dict[int, list[_Anchor]]
 
     @classmethod
     def build(cls, request: GeometryRequest, params: BfgsParams) -> _Setup:
@@ -206,11 +258,14 @@ class _Setup:
         groups = _groups(request, objects, poses, index, params)
         contacts = ContactPairs.build(objects, placed, set(nested))
         objective = Objective(request.model, objects, poses, placed, groups, contacts, params.penetration_weight)
-        anchors: dict[int, list[tuple[str, int]]] = {i: [] for i in placed}
-        for lit in request.literals:
-            if lit.positive and len(lit.atom.args) == 2 and index[lit.atom.args[0]] in anchors:
-                anchors[index[lit.atom.args[0]]].append((lit.atom.predicate, index[lit.atom.args[1]]))
-        return cls(request, params, tuple(objects), poses, placed, nested, objective, anchors)
+        anchors: dict[int, list[_Anchor]] = {i: [] for i in placed}
+        for number, group in enumerate(groups):
+            for row, lit in enumerate(group.literals):
+                i, j = int(group.first[row]), int(group.second[row])
+                if lit.positive and len(lit.atom.args) == 2 and i in anchors:
+                    translations = _matching_translations(request.model, group.predicate, group.base[row])
+                    anchors[i].append(_Anchor(j, translations, number, row))
+        return cls(request, params, tuple(objects), poses, placed, nested, objective, contacts, anchors)
 
     def initial_variables(self, rng: np.random.Generator) -> FloatArray:
         """Initial positions: each placed object set relative to one of its
@@ -218,85 +273,71 @@ class _Setup:
         predicate (objects anchored on other placed objects after those)."""
         positions: dict[int, FloatArray] = {}
         pending = list(self.placed)
-        model = self.request.model
         for _ in range(len(pending) + 1):
             for i in list(pending):
-                options = [(p, j) for p, j in self.anchors[i] if j not in pending or j == i]
+                options = [a for a in self.anchors[i] if a.j not in pending or a.j == i]
                 if self.anchors[i] and not options:
                     continue
                 pending.remove(i)
-                positions[i] = self._draw(rng, i, options, positions, model)
+                positions[i] = self._draw(rng, i, options, positions)
         for i in pending:
-            positions[i] = self._draw(rng, i, [], positions, model)
+            positions[i] = self._draw(rng, i, [], positions)
         return self.objective.variables(positions)
 
     def _draw(
-        self,
-        rng: np.random.Generator,
-        i: int,
-        options: Sequence[tuple[str, int]],
-        positions: dict[int, FloatArray],
-        model: PredicateModel,
+        self, rng: np.random.Generator, i: int, options: Sequence[_Anchor], positions: dict[int, FloatArray]
     ) -> FloatArray:
         """A start for object ``i`` by importance resampling: :data:`DRAWS` candidates from
         positive examples, of which one is drawn with probability proportional to the product
         of its positive literals' probabilities (with the objects already placed), among those
         that overlap no fixed or already drawn object (a cup may sit in the cup it nests in)."""
-        candidates = np.array([self._candidate(rng, i, options, positions, model) for _ in range(DRAWS)])
+        candidates = self._candidates(rng, i, options, positions)
         score = np.zeros(DRAWS)
-        for predicate, j in options:
-            other = positions.get(j, np.array(self.poses[j].position))
-            first, second = np.array([i]), np.array([j])
-            rows = np.repeat(constant_features(self.objects, self.poses, first, second), DRAWS, axis=0)
-            rows[:, TRANSLATION] = candidates - other
-            score += model.evaluate(predicate, rows).log_p
-        free = np.array([self._free(i, c, positions) for c in candidates])
+        for anchor in options:
+            translations = candidates - self._position(anchor.j, positions)
+            score += self.objective.literal_log_p(anchor.group, anchor.row, translations)
+        free = self._free(i, candidates, positions)
         if free.any():
             score = np.where(free, score, -np.inf)
         weights = np.exp(score - score.max())
         chosen: FloatArray = candidates[int(rng.choice(DRAWS, p=weights / weights.sum()))]
         return chosen
 
-    def _free(self, i: int, position: FloatArray, positions: dict[int, FloatArray]) -> bool:
-        body = Body.of(self.objects[i], Pose(tuple(position)))
-        for k, obj in enumerate(self.objects):
-            if k == i or (i, k) in self.nested or (k, i) in self.nested:
-                continue
-            if k in self.placed and k not in positions:
-                continue
-            where = Pose(tuple(positions[k])) if k in positions else self.poses[k]
-            if interpenetrate(body, Body.of(obj, where)):
-                return False
-        return True
+    def _position(self, k: int, positions: dict[int, FloatArray]) -> FloatArray:
+        """Object ``k``'s position: drawn already, else fixed (or initial)."""
+        return positions[k] if k in positions else np.array(self.poses[k].position)
 
-    def _candidate(
-        self,
-        rng: np.random.Generator,
-        i: int,
-        options: Sequence[tuple[str, int]],
-        positions: dict[int, FloatArray],
-        model: PredicateModel,
+    def _free(self, i: int, candidates: FloatArray, positions: dict[int, FloatArray]) -> npt.NDArray[np.bool_]:
+        """Per candidate position of object ``i``: whether it leaves ``i`` clear of every fixed or
+        already drawn object (within a micrometre; a cup may sit in the cup it nests in)."""
+        scenes = np.repeat(self.objective.positions_of(positions)[None], len(candidates), axis=0)
+        scenes[:, i] = candidates
+        contacts = self.contacts
+        other = np.where(contacts.first == i, contacts.second, contacts.first)
+        known = np.array([k not in self.placed or k in positions for k in range(len(self.objects))])
+        checked = ((contacts.first == i) | (contacts.second == i)) & ~contacts.nested & known[other]
+        free: npt.NDArray[np.bool_] = (contacts.overlaps(scenes)[:, checked] <= 1e-6).all(axis=1)
+        return free
+
+    def _candidates(
+        self, rng: np.random.Generator, i: int, options: Sequence[_Anchor], positions: dict[int, FloatArray]
     ) -> FloatArray:
-        base = np.array(self.poses[i].position)
+        """:data:`DRAWS` candidate positions of object ``i``, each by a random one of ``options``."""
         if not options:
-            return base + rng.normal(0.0, 0.05, size=3) * (1, 1, 0)
-        predicate, j = options[int(rng.integers(len(options)))]
-        anchor = positions.get(j, np.array(self.poses[j].position))
-        translations = self._matching_translations(model, predicate, i, j)
-        if translations is None or len(translations) == 0:
-            size = np.array(self.objects[j].size)
-            return anchor + rng.uniform(-0.5, 0.5, size=3) * size * (1, 1, 0) + (0, 0, size[2])
-        return anchor + translations[int(rng.integers(len(translations)))]
-
-    def _matching_translations(self, model: PredicateModel, predicate: str, i: int, j: int) -> FloatArray | None:
-        """The translations of the positive examples whose object sizes match this pair's."""
-        if not isinstance(model, ExampleSource):
-            return None
-        examples = model.positive_examples(predicate)
-        sizes = np.concatenate([self.objects[i].size, self.objects[j].size])
-        match = np.all(np.abs(examples[:, :6] - sizes) < 1e-6, axis=1)
-        rows: FloatArray = examples[match, 6:9]
-        return rows
+            return np.array(self.poses[i].position) + rng.normal(0.0, 0.05, size=(DRAWS, 3)) * (1, 1, 0)
+        chosen = rng.integers(len(options), size=DRAWS)
+        candidates = np.empty((DRAWS, 3))
+        for k, anchor in enumerate(options):
+            picked = np.flatnonzero(chosen == k)
+            base = self._position(anchor.j, positions)
+            translations = anchor.translations
+            if len(translations):
+                candidates[picked] = base + translations[rng.integers(len(translations), size=len(picked))]
+            else:
+                size = np.array(self.objects[anchor.j].size)
+                spread = rng.uniform(-0.5, 0.5, size=(len(picked), 3)) * size * (1, 1, 0)
+                candidates[picked] = base + spread + (0, 0, size[2])
+        return candidates
 
     def judge(self, variables: FloatArray) -> _Candidate:
         """Check a BFGS result: literals at the model's threshold, FCL collisions, masks."""
@@ -312,6 +353,17 @@ class _Setup:
         poses = [placed_poses.get(o.name, pose) for o, pose in zip(self.objects, self.poses, strict=True)]
         colliding = collisions(self.objects, poses, self.placed, set(self.nested), self.params.collision_margin)
         return _Candidate(variables, evaluation, violated, tuple(colliding), masked)
+
+
+def _matching_translations(model: PredicateModel, predicate: str, row: FloatArray) -> FloatArray:
+    """The translations of ``predicate``'s positive examples whose object sizes match the feature
+    ``row``'s (none for a model that cannot hand out its examples)."""
+    if not isinstance(model, ExampleSource):
+        return np.empty((0, 3))
+    examples = model.positive_examples(predicate)
+    match = np.all(np.abs(examples[:, :6] - row[:6]) < 1e-6, axis=1)
+    rows: FloatArray = examples[match, 6:9]
+    return rows
 
 
 def _groups(

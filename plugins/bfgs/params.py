@@ -19,16 +19,20 @@ class BfgsParams:
     the squared depth (metres) by which objects interpenetrate;
     ``collision_margin`` is how deep (metres) contact may press in before
     FCL calls it a collision. ``gradient_tolerance`` ends a BFGS run once the
-    gradient (in nats per centimetre) is that small. ``time_limit`` caps one
-    request's seconds (besides the run's deadline): when it is spent the
-    request ends as ``no_geometry`` with the restarts done so far, so a plan
-    whose geometry keeps failing gives way to the next plan quickly.
+    gradient (in nats per centimetre) is that small, or once ``Pr(S|G)``
+    reaches ``target``. ``evaluations`` is a request's budget of objective
+    evaluations over all its restarts: when it is spent the request ends as
+    ``no_geometry`` with the best solution so far, so a plan whose geometry
+    keeps failing gives way to the next plan quickly, after the same work
+    (and so with the same outcome) however busy the machine. ``time_limit``
+    caps one request's seconds (besides the run's deadline) as a safety net.
     """
 
     restarts: int = 30
     target: float = 0.95
     patience: int = 3
     max_iterations: int = 200
+    evaluations: int = 100_000
     gradient_tolerance: float = 1.0e-5
     time_limit: float = 60.0
     mask_scale: float = 0.5

@@ -31,6 +31,11 @@ FloatArray = npt.NDArray[np.float64]
 CHUNK_ROWS = 2048
 """Queries evaluated per block, bounding the (rows x examples) work matrix."""
 
+FLOOR = -80.0
+"""Shifted kernel exponents are raised to this before the exponential: a term below it weighs
+less than e^-80 of the largest (which is 1), and single-precision exponentials that fall
+below the normal range (about e^-87) are several times slower to compute."""
+
 
 @dataclass(frozen=True)
 class LogDensities:
@@ -51,6 +56,7 @@ def _log_sum_exp(exponents: npt.NDArray[np.floating[Any]], *, normalise: bool) -
     """
     shift = exponents.max(axis=1, keepdims=True)
     exponents -= shift
+    np.maximum(exponents, FLOOR, out=exponents)
     np.exp(exponents, out=exponents)
     # summing in the array's own precision is twice as fast as accumulating float32 in float64, and
     # numpy's pairwise summation keeps the relative error near 1e-6 for these terms in [0, 1]

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from tampkit_plugins.kde.classifier import LogDensities, evaluation_from_densities
+from tampkit_plugins.kde.classifier import FLOOR, LogDensities, evaluation_from_densities
 
 from tampkit.components import PredicateEvaluation
 
@@ -89,7 +89,7 @@ class _Segments:
             exponent -= factor * difference * difference
         shift = np.maximum.reduceat(exponent, self.starts)
         exponent -= shift[self.segment]
-        terms = np.exp(exponent, out=exponent)
+        terms = np.exp(np.maximum(exponent, FLOOR, out=exponent), out=exponent)
         count = len(self.starts)
         totals = np.bincount(self.segment, weights=terms, minlength=count)
         logs: FloatArray = shift.astype(np.float64) + np.log(totals)
@@ -199,6 +199,25 @@ class ConditionalEvaluator:
         if len(stale):
             self._active = _Segments.of(self._active_parts)
         return self._active.log_sums(queries, self._scale, gradient)
+
+    def at(self, atom: int, values: FloatArray) -> FloatArray:
+        """``log Pr`` of atom ``atom`` at many values (Q, k) of its varying columns, from the points
+        kept for it (no neighbour list, no bound check: for ranking candidate poses)."""
+        queries = (2.0 * self._scale * np.asarray(values, dtype=np.float64) * self._weights).astype(np.float32)
+        logs = []
+        for constant, targets in self._near_parts[2 * atom : 2 * atom + 2]:
+            # c_i - s ||q - t_i||^2 less -s ||q||^2, a term both classes share and Eq. 4 cancels; in
+            # single precision, as in _Segments.log_sums (errors of 1e-4 nats do not change a ranking)
+            offset = (constant - self._scale * (targets**2).sum(axis=1)).astype(np.float32)
+            exponent = np.repeat(offset[None], len(queries), axis=0)
+            for d, column in enumerate(targets.T.astype(np.float32)):
+                exponent += queries[:, d, None] * column
+            shift = exponent.max(axis=1)
+            exponent -= shift[:, None]
+            np.maximum(exponent, FLOOR, out=exponent)
+            logs.append(shift + np.log(np.exp(exponent, out=exponent).sum(axis=1, dtype=np.float64)))
+        densities = LogDensities(logs[0] - self._log_counts[0], logs[1] - self._log_counts[1])
+        return evaluation_from_densities(densities).log_p
 
     def __call__(self, values: FloatArray, *, gradient: bool = True) -> PredicateEvaluation:
         """Evaluate the atoms with their varying columns set to ``values`` (N, k)."""
