@@ -1,24 +1,24 @@
 """The ``tampkit`` command: ``tampkit +robot=kuka +scene=tray_d [key=value ...]``.
 
 ``tampkit --plugins`` lists the installed plugins and their components.
+Hydra, OmegaConf and the runner are imported only once the command is known
+to be a run (Hydra alone takes about 0.4 s to import).
 """
 
 from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import hydra
-from hydra._internal.hydra import Hydra
-from hydra.core.hydra_config import HydraConfig
-from hydra.types import RunMode
-from omegaconf import DictConfig
-
-from tampkit.config import register_schemas
 from tampkit.model import Stage
 from tampkit.plugins import PluginHost, PluginLoadError
 from tampkit.results import ExitCode, RunResult
-from tampkit.runner import RESULT_FILE, execute
+
+if TYPE_CHECKING:
+    from hydra._internal.hydra import Hydra
+    from hydra.types import RunMode
+    from omegaconf import DictConfig
 
 _exit_codes: list[ExitCode] = []
 
@@ -30,8 +30,13 @@ def exit_code(result: RunResult) -> ExitCode:
     return ExitCode.for_status(result.status)
 
 
-@hydra.main(version_base=None, config_path="pkg://tampkit_conf", config_name="tampkit")
 def _app(cfg: DictConfig) -> None:
+    """One job: the task function :func:`main` hands to ``hydra.main``."""
+    from hydra.core.hydra_config import HydraConfig
+    from hydra.types import RunMode
+
+    from tampkit.runner import RESULT_FILE, execute
+
     hydra_config = HydraConfig.get()
     output_dir = Path(hydra_config.runtime.output_dir)
     result = execute(cfg, output_dir)
@@ -67,6 +72,8 @@ def _mode_from_overrides(self: Hydra, config_name: str | None, overrides: list[s
     takes ``-m`` to mean MULTIRUN). Hydra's own ``get_mode`` composes the
     whole config just to read this key, which tampkit's configs never set:
     a second composition of every run, a quarter of a second."""
+    from hydra.types import RunMode
+
     for override in reversed(overrides):
         key, _, value = override.partition("=")
         if key.lstrip("+~") == "hydra.mode" and value in RunMode.__members__:
@@ -78,10 +85,15 @@ def main() -> None:
     """Console entry point."""
     if sys.argv[1:2] == ["--plugins"]:
         sys.exit(list_plugins())
+    import hydra
+    from hydra._internal.hydra import Hydra
+
+    from tampkit.config import register_schemas
+
     register_schemas()
     Hydra.get_mode = _mode_from_overrides  # type: ignore[method-assign]
     try:
-        _app()
+        hydra.main(version_base=None, config_path="pkg://tampkit_conf", config_name="tampkit")(_app)()
     except SystemExit as stop:
         # Hydra exits with 1 after printing a config error (unknown option, bad override, ...).
         sys.exit(ExitCode.BAD_INPUT if stop.code == 1 else stop.code)
