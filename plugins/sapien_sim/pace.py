@@ -3,15 +3,13 @@ it does not hold (is within contact offset of it while it moves fast), short
 while objects move (falls, slides, a cup the fingers push or squeeze), a
 little longer while the robot touches an object that stays still, short
 enough near an object that a hand moves only a few millimetres per step, and
-long while only the robot (and what it holds attached) moves in free space.
+long while only the robot (and what it holds) moves in free space.
 
 Fingers knocking a cup need the shortest steps; a falling, sliding or
 nesting cup needs short ones; fingers resting on or opening off a still cup
-need fewer, and so does a cup that the fingers' friction alone carries; a
-fast hand must not swing past a cup's rim in one step; a stiffly driven arm
-moving through free space needs none of this (but its hands still move at
-most a few centimetres per step), and it is where a plan spends most of its
-time.
+need fewer; a fast hand must not swing past a cup's rim in one step; a
+stiffly driven arm moving through free space needs none of this, and it is
+where a plan spends most of its time.
 """
 
 from __future__ import annotations
@@ -39,8 +37,6 @@ class Pace:
         self._impact_speed = params.impact_speed
         self._near = params.near_distance
         self._travel = params.near_travel
-        self._free_travel = params.free_travel
-        self._squeezed = frozenset(world.bodies) if params.grasp == "friction" else frozenset()
         self._judged_at = -math.inf
         self._last_hands: list[list[float]] = []
         self._asleep: dict[physx.PhysxRigidDynamicComponent, list[float]] = {}
@@ -60,16 +56,15 @@ class Pace:
         self.quiet = fastest < self._rest_speed
         if near and fastest >= self._impact_speed:
             return self._touching
-        step = self._fine if not self.quiet else self._near_still if near or held in self._squeezed else self._coarse
+        step = self._fine if not self.quiet else self._near_still if near else self._coarse
         return min(step, self._step_near_hands(bodies, elapsed))
 
     def _step_near_hands(
         self, bodies: list[tuple[physx.PhysxRigidDynamicComponent, float, bool]], elapsed: float
     ) -> float:
-        """The longest step in which no hand goes farther than ``free_travel``, nor
-        one that is near one of ``bodies`` (within ``near_distance`` of its reach, or
-        going to be within two long steps at the speed it went in the last step)
-        farther than ``near_travel``, at the speed it went in the last step."""
+        """The longest step in which no hand that is near one of ``bodies`` (within
+        ``near_distance`` of its reach, or going to be within two long steps at the
+        speed it went in the last step) goes farther than ``near_travel``."""
         hands = [hand.tolist() for hand in self._hands()]
         last, self._last_hands = self._last_hands, hands
         moving = [
@@ -82,9 +77,9 @@ class Pace:
         centres = [(self._centre(body, asleep), reach + self._near) for body, reach, asleep in bodies]
         step = self._coarse
         for hand, travel in moving:
-            ahead = 2 * min(self._coarse * travel / elapsed, self._free_travel)
-            near = any(math.dist(hand, centre) < reach + ahead for centre, reach in centres)
-            step = min(step, max(self._touching, (self._travel if near else self._free_travel) * elapsed / travel))
+            ahead = 2 * self._coarse * travel / elapsed
+            if any(math.dist(hand, centre) < near + ahead for centre, near in centres):
+                step = min(step, max(self._touching, self._travel * elapsed / travel))
         return step
 
     def _centre(self, body: physx.PhysxRigidDynamicComponent, asleep: bool) -> list[float]:

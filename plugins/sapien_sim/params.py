@@ -16,16 +16,13 @@ class SapienParams:
     fingers); ``near_timestep`` long while the robot is that near one and
     every object is at rest (fingers on or opening off a still cup); short
     enough that a hand moves at most ``near_travel`` per step while it is
-    (or at its speed may soon be) within ``near_distance`` of one; and up
-    to ``robot_timestep`` long while only the robot and what it holds
-    attached move in free space, as long as no hand moves farther than
-    ``free_travel`` in it (a cup held by friction alone is carried at
-    ``near_timestep`` steps; see :mod:`tampkit_plugins.sapien_sim.pace`).
-    A step ends at each waypoint of a trajectory where spanning it would
-    cut the corner by more than ``corner_tolerance`` (radians, or metres)
-    in some joint. ``solver_position_iterations`` and
-    ``solver_velocity_iterations`` set the contact solver's effort per step
-    for the objects (and for the robot while it holds or touches one);
+    (or at its speed may soon be) within ``near_distance`` of one; and
+    ``robot_timestep`` long while only the robot and what it holds move in
+    free space (see :mod:`tampkit_plugins.sapien_sim.pace`). A step ends at
+    each waypoint of a trajectory where spanning it would cut the corner by
+    more than ``corner_tolerance`` (radians, or metres) in some joint. ``solver_position_iterations``
+    and ``solver_velocity_iterations`` set the contact solver's effort per
+    step for the objects (and for the robot while it holds or touches one);
     ``robot_solver_position_iterations`` and
     ``robot_solver_velocity_iterations`` for the robot on its own, whose
     stiff drives need little. ``friction`` is the static and dynamic
@@ -69,10 +66,9 @@ class SapienParams:
     timestep: float = 1.0 / 240.0
     object_timestep: float = 1.0 / 120.0
     near_timestep: float = 1.0 / 60.0
-    robot_timestep: float = 1.0 / 15.0
+    robot_timestep: float = 1.0 / 30.0
     near_distance: float = 0.01
     near_travel: float = 0.005
-    free_travel: float = 0.04
     corner_tolerance: float = 0.001
     solver_position_iterations: int = 16
     solver_velocity_iterations: int = 2
