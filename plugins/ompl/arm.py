@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from tampkit_plugins.ompl.collision import CollisionChecker
-from tampkit_plugins.ompl.ik import IkSolver
+from tampkit_plugins.ompl.ik import REDUNDANT_SPREAD, IkSolver
 from tampkit_plugins.ompl.kinematics import ArmKinematics
 from tampkit_plugins.ompl.planning import densify
 from tampkit_plugins.ompl.robot_model import FloatArray, RobotModel
@@ -72,11 +72,33 @@ class Arm:
         """The world position of the arm's first moving link at home."""
         return self.open.forward(self.home)[0, 0, :3, 3]
 
-    def ik(self, checker: CollisionChecker, targets: FloatArray, reference: FloatArray, seeds: FloatArray) -> IkOutcome:
-        """Collision-free IK solutions for each tool target (T, 4, 4) (``seeds`` (S, n) for a
-        numeric solver), at most :data:`MAX_CHECKED` of the nearest per target checked."""
-        q, reached = self.solver.candidates(targets, reference, seeds)
+    def ik(
+        self,
+        checker: CollisionChecker,
+        targets: FloatArray,
+        reference: FloatArray,
+        seeds: FloatArray,
+        spread: Sequence[float] = REDUNDANT_SPREAD,
+    ) -> IkOutcome:
+        """Collision-free IK solutions for each tool target (T, 4, 4) (``seeds`` (S, n) and
+        ``spread`` as :meth:`IkSolver.candidates` takes them), at most :data:`MAX_CHECKED`
+        of the nearest per target checked."""
+        q, reached = self.solver.candidates(targets, reference, seeds, spread)
         return self.collision_free(checker, q, reached, reference)
+
+    def nearest(
+        self, checker: CollisionChecker, target: FloatArray, reference: FloatArray, seeds: FloatArray
+    ) -> FloatArray | None:
+        """The collision-free IK solution for the tool ``target`` (4, 4) nearest ``reference``, or
+        ``None``. A 7-DOF arm with a closed form tries its third joint at the reference's value
+        first (an eighth of the candidates), then others as :meth:`ik` does."""
+        analytic = self.solver.analytic
+        if analytic is not None and analytic.redundant:
+            kept = self.ik(checker, target[None], reference, reference[None], spread=(0.0,)).solutions[0]
+            if kept:
+                return kept[0]
+        solutions = self.ik(checker, target[None], reference, seeds).solutions[0]
+        return solutions[0] if solutions else None
 
     def collision_free(
         self, checker: CollisionChecker, q: FloatArray, reached: np.ndarray, reference: FloatArray

@@ -9,6 +9,7 @@ closed form, the numeric :func:`solve_ik` from a set of seeds.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -90,12 +91,16 @@ class IkSolver:
         self.analytic = analytic_solver(kinematics)
 
     def candidates(
-        self, targets: FloatArray, reference: FloatArray, seeds: FloatArray
+        self,
+        targets: FloatArray,
+        reference: FloatArray,
+        seeds: FloatArray,
+        spread: Sequence[float] = REDUNDANT_SPREAD,
     ) -> tuple[FloatArray, np.ndarray]:
         """Configurations (T, K, n) for the targets (T, 4, 4), and which reach their target
         within the limits. A closed form gives every solution (on a 7-DOF arm, for the
-        third joint at the seeds' values and at :data:`REDUNDANT_SPREAD` about the
-        reference's); the numeric solver starts from every seed (S, n)."""
+        third joint at the seeds' values and at ``spread`` about the reference's); the
+        numeric solver starts from every seed (S, n)."""
         kin = self.kinematics
         count = len(targets)
         if self.analytic is None:
@@ -104,9 +109,7 @@ class IkSolver:
             return q.reshape(count, per, -1), converged.reshape(count, per)
         if not self.analytic.redundant:
             return self._closed_form(targets, reference, None)
-        thirds = np.unique(
-            np.clip([reference[2] + d for d in REDUNDANT_SPREAD] + list(seeds[:, 2]), kin.lower[2], kin.upper[2])
-        )
+        thirds = np.unique(np.clip([reference[2] + d for d in spread] + list(seeds[:, 2]), kin.lower[2], kin.upper[2]))
         q, ok = self._closed_form(np.repeat(targets, len(thirds), axis=0), reference, np.tile(thirds, count))
         return q.reshape(count, -1, q.shape[-1]), ok.reshape(count, -1)
 

@@ -72,6 +72,7 @@ class _Checkers:
 class _Placement:
     q: FloatArray
     lowering: FloatArray  # from above the place down to it
+    retreat: FloatArray  # the opened hand's, from the place
     clear: bool  # the lowering, the opening and the retreat keep the clearance
 
 
@@ -83,6 +84,7 @@ class _Held:
     object_in_tool: FloatArray
     placements: dict[int, _Placement] = field(default_factory=dict)  # by move step, found with the grasp
     lifts: dict[int, FloatArray] = field(default_factory=dict)  # by move step, found with the grasp
+    retreat: FloatArray | None = None  # the retreat from where the last move put the object down
 
 
 class OmplMotionPlanner:
@@ -143,6 +145,7 @@ class OmplMotionPlanner:
         poses = dict(plan.initial.poses)
         self._q = {arm.name: arm.home.copy() for arm in self.arms}
         self._held: _Held | None = None
+        self._holding: dict[tuple[object, ...], CollisionChecker] = {}
         steps: list[GeometricStep] = []
         try:
             for index, step in enumerate(plan.steps):
@@ -374,9 +377,10 @@ class OmplMotionPlanner:
         self, arm: Arm, checker: CollisionChecker, start: FloatArray, goal: FloatArray
     ) -> Iterator[list[FloatArray]]:
         """Via points for a free motion, with the tool ``via_height`` above the higher end:
-        midway between the ends, then above the goal, then above the start and the goal
-        (a lift over what lies between is often all it takes). Each is solved only when
-        the one before does not do."""
+        midway between the ends, then above the goal, then above the start (out of a place
+        the straight motion would sweep the hand back through), then both (a lift over what
+        lies between is often all it takes). Each is solved only when the one before does
+        not do (:meth:`Arm.nearest` solves them)."""
         if self.params.via_height <= 0:
             return
         ends = arm.open.tool(np.vstack([start, goal]))
@@ -385,18 +389,19 @@ class OmplMotionPlanner:
         def above(position: FloatArray, turned_as: FloatArray, reference: FloatArray) -> FloatArray | None:
             target = turned_as.copy()
             target[:3, 3] = (position[0], position[1], height)
-            solutions = arm.ik(checker, target[None], reference, self._seeds(arm, reference)).solutions[0]
-            return solutions[0] if solutions else None
+            return arm.nearest(checker, target, reference, self._seeds(arm, reference))
 
         middle = above(0.5 * (ends[0, :3, 3] + ends[1, :3, 3]), ends[0], 0.5 * (start + goal))
         if middle is not None:
             yield [middle]
         over_goal = above(ends[1, :3, 3], ends[1], goal)
-        if over_goal is None:
-            return
-        yield [over_goal]
+        if over_goal is not None:
+            yield [over_goal]
         over_start = above(ends[0, :3, 3], ends[0], start)
-        if over_start is not None:
+        if over_start is None:
+            return
+        yield [over_start]
+        if over_goal is not None:
             yield [over_start, over_goal]
 
     # --- move -------------------------------------------------------------------
@@ -407,7 +412,15 @@ class OmplMotionPlanner:
         """The checker for carrying ``held`` during step ``index``: the other objects at
         their poses before the step, and the held one in the hand; with ``exempt_ends``,
         not checked against what it rests in or on at either end (a nested cup), which
-        only the straight lift and lowering may come close to."""
+        only the straight lift and lowering may come close to. Built once per plan for each
+        step, arm, object in the hand and exemption (a placement and the lift and the move
+        of the same step share it)."""
+        key = (index, held.arm.name, held.name, held.object_in_tool.tobytes(), held.grasp.width, exempt_ends)
+        if key not in self._holding:
+            self._holding[key] = self._new_holding_checker(plan, index, held, exempt_ends)
+        return self._holding[key]
+
+    def _new_holding_checker(self, plan: GeometricPlan, index: int, held: _Held, exempt_ends: bool) -> CollisionChecker:
         before = dict(plan_state_before(plan, index))
         after = dict(plan.steps[index].state.poses)
         others = scene_obstacles(self.scene, before, skip=[held.name])
@@ -488,9 +501,10 @@ class OmplMotionPlanner:
                     blocked |= set() if strict else {b for _a, b in opened}
                     continue
                 back = -arm.open.tool(q_place)[0, :3, 2] * params.approach_distance
-                if self._straight(arm, releases, q_place, back, strict) is None:
+                retreat = self._straight(arm, releases, q_place, back, strict)
+                if retreat is None:
                     continue
-                return _Placement(q_place, rise[0][::-1], strict)
+                return _Placement(q_place, rise[0][::-1], retreat[0], strict)
         return None
 
     def _lift(
@@ -566,6 +580,7 @@ class OmplMotionPlanner:
         if path is None:
             raise StepFailure(problems[0])
         self._q[arm.name] = placed.q
+        held.retreat = placed.retreat
         closed = arm.spec.gripper_closed
         sequence = [*lift, *path[1:], *placed.lowering[1:]]
         return self._trajectory(arm, [(q, closed) for q in sequence])
@@ -579,12 +594,15 @@ class OmplMotionPlanner:
         if not checker.valid(start)[0]:
             raise StepFailure(self._start_in_collision(index, held.name, checker, start))
         checks = self._checkers(checker, held.name)
-        back = -arm.open.tool(start)[0, :3, 2] * params.approach_distance
-        retreat = self._straight(arm, checks, start, back)
-        if retreat is None:
-            message = f"step {index}: the hand cannot retreat from {held.name}"
-            raise StepFailure(_failure("no_path", message, step=index, object=held.name, arm=arm.name))
-        path = retreat[0]
+        if held.retreat is not None and np.array_equal(held.retreat[0], start):
+            path = held.retreat  # checked with the placement, in this state
+        else:
+            back = -arm.open.tool(start)[0, :3, 2] * params.approach_distance
+            retreat = self._straight(arm, checks, start, back)
+            if retreat is None:
+                message = f"step {index}: the hand cannot retreat from {held.name}"
+                raise StepFailure(_failure("no_path", message, step=index, object=held.name, arm=arm.name))
+            path = retreat[0]
         if len(self.arms) > 1:
             # Every arm but the one in use is planned around at its home: go back there.
             problems: list[Failure] = []

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 from tampkit_plugins.ompl.robot_model import FloatArray
@@ -11,7 +13,8 @@ from tampkit.model import Pose
 
 def pose_matrix(pose: Pose) -> FloatArray:
     """The 4x4 matrix of a pose (quaternion ``(w, x, y, z)``, normalised here)."""
-    w, x, y, z = np.asarray(pose.orientation, dtype=float) / np.linalg.norm(pose.orientation)
+    norm = math.sqrt(sum(float(v) * float(v) for v in pose.orientation))
+    w, x, y, z = (float(v) / norm for v in pose.orientation)
     matrix = np.eye(4)
     matrix[:3, :3] = (
         (1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)),
