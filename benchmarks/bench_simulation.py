@@ -10,7 +10,7 @@ Each plan is simulated side by side, in the same run and process, with
 tampkit's settings (adaptive steps: 1/240 s while the robot knocks an
 object, 1/120 s while objects move, 1/60 s while it touches one that stays
 still, 1/30 s while only the robot moves in free space; steps span the
-waypoints where a trajectory hardly turns) and with ``uniform``: every step
+waypoints where a trajectory runs straight on) and with ``uniform``: every step
 1/240 s, contacts looked at every other step and the robot solved with the
 objects' 16/2 iterations, as the simulator stepped before issue 8 (the rest
 as now: the URDF parsed once per process, idle joints welded, fixed links
