@@ -3,7 +3,6 @@ closed-world literals of whole plan states, several objects placed jointly, nest
 
 from __future__ import annotations
 
-import time
 from typing import Any
 
 import pytest
@@ -13,9 +12,9 @@ from tampkit_plugins.kde import build as build_model
 from tampkit_plugins.kde.labelling import Body, above, interpenetrate, nested_in, touching
 
 from tampkit import resources, testing
-from tampkit.components import ComponentContext, GeometryOptimiser, PredicateModel, StageStatus
+from tampkit.components import ComponentContext, GeometryOptimiser, GeometryRequest, PredicateModel, StageStatus
 from tampkit.loading import scene_from_config
-from tampkit.mapping import classify
+from tampkit.mapping import classify, literals_for
 from tampkit.model import (
     Atom,
     GeometricState,
@@ -170,18 +169,22 @@ def test_three_cups_fill_the_pockets_of_tray_d_and_a_fourth_nests(model: Predica
         assert not any(interpenetrate(bodies[cup], bodies[o], 0.004) for o in ("wall", "post1", "post2"))
 
 
-def test_four_cups_on_the_cluttered_tray_fail_fast_naming_the_state(model: PredicateModel) -> None:
+def test_four_cups_on_the_cluttered_tray_fail_within_the_budget_naming_the_state(model: PredicateModel) -> None:
     scene = _scene("tray_d", 4)
     cups = ["cup1", "cup2", "cup3", "cup4"]
     plan = _plan(model, scene, [(c, "move", "tray") for c in cups], _on_tray(cups))
-    started = time.perf_counter()
-    result = _regress(model, scene, plan, seed=0, optimiser=_optimiser(time_limit=1.5))
-    assert time.perf_counter() - started < 4.0
+    optimiser = _optimiser(evaluations=300, time_limit=60.0)
+    result = _regress(model, scene, plan, seed=0, optimiser=optimiser)
     assert result.status is StageStatus.FAILED and result.failure is not None
     assert result.failure.stage is Stage.GEOMETRY and result.failure.reason == "no_geometry"
     assert result.failure.details["state"] == len(plan.states) - 1
     assert sorted(result.failure.details["objects"]) == cups
-    assert "time limit" in result.failure.message
+    assert "budget of 300 evaluations" in result.failure.message
+    # BFGS stops at the first iteration past the budget: a few line-search evaluations beyond it.
+    assert 300 <= result.failure.details["evaluations"] < 340
+    # The budget is a count: the same seed fails after the same work, however busy the machine.
+    again = _regress(model, scene, plan, seed=0, optimiser=optimiser)
+    assert again.failure is not None and again.failure.details == result.failure.details
 
 
 def test_a_rejected_solution_is_masked_in_the_next_regression(model: PredicateModel) -> None:
@@ -195,3 +198,16 @@ def test_a_rejected_solution_is_masked_in_the_next_regression(model: PredicateMo
     old, new = first.plan.steps[-1].state["cup1"].position, second.plan.steps[-1].state["cup1"].position
     distance = sum((a - b) ** 2 for a, b in zip(old, new, strict=True)) ** 0.5
     assert distance > 0.04  # at least a mask's standard deviation (half a cup) away
+
+
+def test_a_start_is_drawn_clear_of_the_obstacles_and_the_same_seed_gives_the_same_poses(model: PredicateModel) -> None:
+    scene = _scene("tray_d", 1)
+    fixed = GeometricState({n: p for n, p in scene.initial.poses.items() if n != "cup1"})
+    literals = tuple(literals_for(model, scene, SymbolicState.of(Atom.parse(a) for a in _on_tray(["cup1"])), ["cup1"]))
+    request = GeometryRequest(scene, model, ("cup1",), fixed, literals, seed=5)
+    # One BFGS iteration from one start: the result lies next to the start, which avoids the obstacles.
+    optimiser = _optimiser(restarts=1, max_iterations=1)
+    first, second = optimiser.solve(request), optimiser.solve(request)
+    assert first.poses is not None and first.poses == second.poses and first.probability == second.probability
+    cup = _body(scene, GeometricState(first.poses), "cup1")
+    assert not any(interpenetrate(cup, _body(scene, fixed, o), 0.004) for o in ("wall", "post1", "post2"))

@@ -173,3 +173,18 @@ def test_the_conditional_evaluator_matches_the_full_model(model: PredicateModel)
         assert np.allclose(np.exp(fast.log_p), np.exp(full.log_p), atol=1e-5)
         scale = np.abs(full.grad_log_p[:, 6:9]).max(axis=1, keepdims=True) + 1.0
         assert np.allclose(fast.grad_log_p / scale, full.grad_log_p[:, 6:9] / scale, atol=1e-4)
+
+
+def test_the_conditional_evaluator_ranks_many_values_of_one_atom_as_the_full_model(model: PredicateModel) -> None:
+    """``at`` (the optimiser's scoring of candidate starts) gives one atom's ``log Pr`` at many values."""
+    rng = np.random.default_rng(5)
+    for predicate in ("above", "touching"):
+        dataset = model.predicates[predicate].dataset  # type: ignore[attr-defined]
+        base = dataset.positives[:3]
+        values = base[1, 6:9] + rng.normal(0.0, 0.02, (50, 3))
+        features = np.repeat(base[1:2], len(values), axis=0)
+        features[:, 6:9] = values
+        full = model.evaluate(predicate, features, gradient=True)  # in double precision
+        fast = model.conditional(predicate, base, slice(6, 9)).at(1, values)  # type: ignore[attr-defined]
+        assert fast.shape == (len(values),)
+        assert np.allclose(np.exp(fast), np.exp(full.log_p), atol=1e-4)

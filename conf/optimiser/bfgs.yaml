@@ -1,16 +1,19 @@
 # The reverse mapping (Section 3): BFGS over the placed objects' positions, random restarts from
-# positive examples until Pr(S|G) >= target or the restart budget is spent; masks (Eqs. 7-8) for
+# positive examples until Pr(S|G) >= target or the budget is spent; masks (Eqs. 7-8) for
 # geometric backtracking with a standard deviation of mask_scale x the moved object's size.
-# patience: restarts after the first valid solution below target; time_limit: seconds per request,
-# after which it ends as no_geometry so that the driver moves on to another plan.
+# patience: restarts after the first valid solution below target; evaluations: objective
+# evaluations per request over all its restarts, after which it ends as no_geometry so that the
+# driver moves on to another plan (a count, so the same seed gives the same plan however busy the
+# machine); time_limit: seconds per request, a safety net only.
 name: bfgs
 params:
   restarts: 30
   target: 0.95
   patience: 1
   max_iterations: 60
+  evaluations: 600
   gradient_tolerance: 1.0e-5
-  time_limit: 3.0
+  time_limit: 20.0
   mask_scale: 0.5
   mask_limit: 0.5
   penetration_weight: 1000000.0

@@ -12,11 +12,9 @@ nearest matching ones), and evaluates every atom of a predicate in one flat,
 vectorised pass with segment reductions, with the gradient with respect to
 the varying columns.
 
-Each atom further keeps a neighbour list (as in molecular dynamics): the kept
-points within a radius of where it was last rebuilt, the radius chosen so
-that, while the query stays within a skin of one bandwidth, the points
-outside weigh provably less than ``e^-MARGIN`` of the sum; the list is rebuilt
-when the query leaves its skin.
+The kept points are laid out once per evaluator, so a call is a fixed set of
+array operations however far the atoms move (per-atom neighbour lists, rebuilt
+as queries move, cost more in Python than they save in kernel terms).
 
 The truncation is checked at every call: an atom whose kept points weigh less
 than ``e^MARGIN`` times an upper bound of the left-out ones (their largest
@@ -54,53 +52,62 @@ _Part = tuple[FloatArray, FloatArray]
 @dataclass(frozen=True)
 class _Segments:
     """Kernel sums over R atoms laid out flat: segment ``2r`` holds atom r's positive
-    points and ``2r + 1`` its negative ones."""
+    points and ``2r + 1`` its negative ones.
 
-    constant: FloatArray
-    targets: FloatArray
+    With ``s`` the kernel scale, each segment's targets are centred on their mean ``m``
+    (``u_i = t_i - m``, and a query ``v = q - m``), and the exponent is expanded as
+    ``c_i - s ||v - u_i||^2 = (c_i - s ||u_i||^2) + 2 s v.u_i - s ||v||^2``: per term only
+    ``k`` multiply-adds (the first part is stored as ``offset``, ``2 s u_i`` as ``scaled``),
+    and the last part, the same for the whole segment, is added to its log sum. Centring
+    keeps the parts small enough for single precision.
+    """
+
+    offset: npt.NDArray[np.float32]
+    scaled: npt.NDArray[np.float32]
+    centred: npt.NDArray[np.float32]
+    means: FloatArray
+    scale: float
     starts: IntArray
-    segment: IntArray
-    row: IntArray
+    lengths: IntArray
 
     @classmethod
-    def of(cls, parts: list[_Part]) -> _Segments:
+    def of(cls, parts: list[_Part], scale: float) -> _Segments:
         """Segments from the parts of atoms 0, 1, ... (positives then negatives of each)."""
         lengths = np.array([len(constant) for constant, _ in parts], dtype=np.intp)
         starts = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
-        segment = np.repeat(np.arange(len(parts)), lengths)
+        means = np.array([targets.mean(axis=0) for _, targets in parts])
+        centred = np.concatenate([targets for _, targets in parts]) - np.repeat(means, lengths, axis=0)
+        constant = np.concatenate([c for c, _ in parts])
+        offset = constant - scale * (centred**2).sum(axis=1)
         return cls(
-            np.concatenate([c for c, _ in parts]).astype(np.float32),
-            np.concatenate([t for _, t in parts]).astype(np.float32),
+            offset.astype(np.float32),
+            (2.0 * scale * centred).astype(np.float32),
+            centred.astype(np.float32),
+            means,
+            scale,
             starts,
-            segment,
-            segment // 2,
+            lengths,
         )
 
-    def log_sums(self, queries: FloatArray, scale: float, gradient: bool) -> tuple[FloatArray, FloatArray | None]:
-        """Per segment, ``log sum_i exp(c_i - scale ||q - t_i||^2)`` and (if asked) its gradient in q."""
-        # One contiguous 1-D pass per varying column: cheaper than (M, k) blocks.
+    def log_sums(self, queries: FloatArray, gradient: bool) -> tuple[FloatArray, FloatArray | None]:
+        """Per segment, ``log sum_i exp(c_i - s ||q - t_i||^2)`` and (if asked) its gradient in q."""
         # Single precision: after the shift every term lies in [0, 1], and the kept exponents are
         # within CUTOFF of each other, so float32 loses nothing that matters and halves the traffic.
-        single = queries.astype(np.float32)
-        differences = [single[self.row, d] - self.targets[:, d] for d in range(queries.shape[1])]
-        exponent = self.constant.copy()
-        factor = np.float32(scale)
-        for difference in differences:
-            exponent -= factor * difference * difference
+        local = queries.repeat(2, axis=0) - self.means
+        spread = np.repeat(local.astype(np.float32), self.lengths, axis=0)
+        exponent = self.offset.copy()
+        for d in range(local.shape[1]):
+            exponent += spread[:, d] * self.scaled[:, d]
         shift = np.maximum.reduceat(exponent, self.starts)
-        exponent -= shift[self.segment]
+        exponent -= np.repeat(shift, self.lengths)
         terms = np.exp(np.maximum(exponent, FLOOR, out=exponent), out=exponent)
-        count = len(self.starts)
-        totals = np.bincount(self.segment, weights=terms, minlength=count)
-        logs: FloatArray = shift.astype(np.float64) + np.log(totals)
+        totals = np.add.reduceat(terms, self.starts, dtype=np.float64)
+        logs: FloatArray = shift + np.log(totals) - self.scale * (local**2).sum(axis=1)
         if not gradient:
             return logs, None
-        # d log K / dq = -2 scale * sum_i w_i (q - t_i) / sum_i w_i
-        weighted = np.stack(
-            [np.bincount(self.segment, weights=terms * difference, minlength=count) for difference in differences],
-            axis=1,
-        )
-        return logs, (-2.0 * scale / totals)[:, None] * weighted
+        # d log K / dq = 2 s (sum_i w_i u_i / sum_i w_i - v)
+        weighted = np.add.reduceat(terms[:, None] * self.centred, self.starts, axis=0, dtype=np.float64)
+        return logs, 2.0 * self.scale * (weighted / totals[:, None] - local)
 
 
 class ConditionalEvaluator:
@@ -154,12 +161,7 @@ class ConditionalEvaluator:
                     lows.append(values[~keep].min(axis=0))
                     highs.append(values[~keep].max(axis=0))
         self._near_parts = [part for k in self._key for part in near[k]]
-        self._skin = bandwidth
-        segments = len(self._near_parts)
-        self._reference = np.full((segments, values.shape[1]), np.nan)
-        self._active_parts: list[_Part] = list(self._near_parts)
-        self._active_bounds = np.full(segments, -np.inf)
-        self._active = _Segments.of(self._active_parts)
+        self._near = _Segments.of(self._near_parts, self._scale)
         # Per segment of the near layout: the left-out points' bound and bounding box.
         self._bounds = np.array(bounds).reshape(-1, 2)[self._key].ravel()
         self._low = np.array(lows).reshape(len(keys), 2, -1)[self._key].reshape(2 * len(base), -1)
@@ -169,40 +171,12 @@ class ConditionalEvaluator:
 
     @property
     def size(self) -> int:
-        """How many kernel terms the last call evaluated (when no atom needed every point)."""
-        return len(self._active.constant)
-
-    def _neighbours(self, segment: int, query: FloatArray) -> None:
-        """Set a segment's active points (its neighbour list) for queries within the skin of ``query``.
-
-        With ``e`` the largest exponent at ``query`` and ``cut`` nats to spare, the points
-        farther than ``sqrt((c_max - e + cut) / s) + skin`` stay out: anywhere within the skin
-        each weighs less than ``e^(e - cut)``, which bounds their total.
-        """
-        constant, targets = self._near_parts[segment]
-        squared = ((targets - query) ** 2).sum(axis=1)
-        best = float((constant - self._scale * squared).max())
-        cut = MARGIN + 10.0 + float(np.log(len(constant)))
-        radius = np.sqrt((constant.max() - best + cut) / self._scale) + self._skin
-        active = squared <= radius**2
-        self._active_parts[segment] = (constant[active], targets[active])
-        left = int((~active).sum())
-        self._active_bounds[segment] = np.log(left) + best - cut if left else -np.inf
-        self._reference[segment] = query
-
-    def _listed_sums(
-        self, queries: FloatArray, doubled: FloatArray, stale: IntArray, gradient: bool
-    ) -> tuple[FloatArray, FloatArray | None]:
-        """The kernel sums over the neighbour lists, after rebuilding the ``stale`` segments' lists."""
-        for segment in stale:
-            self._neighbours(int(segment), doubled[segment])
-        if len(stale):
-            self._active = _Segments.of(self._active_parts)
-        return self._active.log_sums(queries, self._scale, gradient)
+        """How many kernel terms a call evaluates (when no atom needs every point)."""
+        return len(self._near.constant)
 
     def at(self, atom: int, values: FloatArray) -> FloatArray:
         """``log Pr`` of atom ``atom`` at many values (Q, k) of its varying columns, from the points
-        kept for it (no neighbour list, no bound check: for ranking candidate poses)."""
+        kept for it (no bound check: for ranking candidate poses)."""
         queries = (2.0 * self._scale * np.asarray(values, dtype=np.float64) * self._weights).astype(np.float32)
         logs = []
         for constant, targets in self._near_parts[2 * atom : 2 * atom + 2]:
@@ -223,12 +197,7 @@ class ConditionalEvaluator:
         """Evaluate the atoms with their varying columns set to ``values`` (N, k)."""
         queries = np.asarray(values, dtype=np.float64) * self._weights
         doubled = queries.repeat(2, axis=0)
-        moved = np.abs(doubled - self._reference).max(axis=1)
-        logs, grads = self._listed_sums(queries, doubled, np.flatnonzero(~(moved <= self._skin)), gradient)
-        # Far from its points a query's sum can fall within the skin: rebuild those lists here.
-        short = np.flatnonzero(logs < self._active_bounds + MARGIN)
-        if len(short):
-            logs, grads = self._listed_sums(queries, doubled, short, gradient)
+        logs, grads = self._near.log_sums(queries, gradient)
         outside = np.maximum(self._low - doubled, 0.0) + np.maximum(doubled - self._high, 0.0)
         bounds = self._bounds - (outside**2).sum(axis=1) * self._scale
         unsure = np.flatnonzero((logs < bounds + MARGIN).reshape(-1, 2).any(axis=1))
@@ -236,8 +205,10 @@ class ConditionalEvaluator:
             rows = tuple(int(r) for r in unsure)
             exact = self._exact.get(rows)
             if exact is None:
-                exact = self._exact[rows] = _Segments.of([part for r in rows for part in self._all[self._key[r]]])
-            exact_logs, exact_grads = exact.log_sums(queries[unsure], self._scale, gradient)
+                exact = self._exact[rows] = _Segments.of(
+                    [part for r in rows for part in self._all[self._key[r]]], self._scale
+                )
+            exact_logs, exact_grads = exact.log_sums(queries[unsure], gradient)
             segments = np.stack([2 * unsure, 2 * unsure + 1], axis=1).ravel()
             logs[segments] = exact_logs
             if grads is not None and exact_grads is not None:
