@@ -377,10 +377,11 @@ class OmplMotionPlanner:
         self, arm: Arm, checker: CollisionChecker, start: FloatArray, goal: FloatArray
     ) -> Iterator[list[FloatArray]]:
         """Via points for a free motion, with the tool ``via_height`` above the higher end:
-        midway between the ends, then above the goal, then above the start (out of a place
-        the straight motion would sweep the hand back through), then both (a lift over what
-        lies between is often all it takes). Each is solved only when the one before does
-        not do (:meth:`Arm.nearest` solves them)."""
+        midway between the ends, then above the goal, then above the start, then above both
+        (a lift over what lies between is often all it takes); above the start first where
+        the motion rises (out of a place that the straight motion would sweep the hand back
+        through, to home). Each is solved only when the one before does not do
+        (:meth:`Arm.nearest` solves them)."""
         if self.params.via_height <= 0:
             return
         ends = arm.open.tool(np.vstack([start, goal]))
@@ -391,17 +392,22 @@ class OmplMotionPlanner:
             target[:3, 3] = (position[0], position[1], height)
             return arm.nearest(checker, target, reference, self._seeds(arm, reference))
 
+        rising = ends[0, 2, 3] < ends[1, 2, 3]
+        over_start = above(ends[0, :3, 3], ends[0], start) if rising else None
+        if over_start is not None:
+            yield [over_start]
         middle = above(0.5 * (ends[0, :3, 3] + ends[1, :3, 3]), ends[0], 0.5 * (start + goal))
         if middle is not None:
             yield [middle]
         over_goal = above(ends[1, :3, 3], ends[1], goal)
         if over_goal is not None:
             yield [over_goal]
-        over_start = above(ends[0, :3, 3], ends[0], start)
-        if over_start is None:
-            return
-        yield [over_start]
-        if over_goal is not None:
+        if not rising:
+            over_start = above(ends[0, :3, 3], ends[0], start)
+            if over_start is None:
+                return
+            yield [over_start]
+        if over_start is not None and over_goal is not None:
             yield [over_start, over_goal]
 
     # --- move -------------------------------------------------------------------
