@@ -348,30 +348,33 @@ class OmplMotionPlanner:
         goal: FloatArray,
         problems: list[Failure],
     ) -> FloatArray | None:
-        """A free motion from ``start`` to ``goal``, keeping the clearance where both ends do."""
+        """A free motion from ``start`` to ``goal``, keeping the clearance where both ends do
+        and a path that does is found, else without it."""
         params = self.params
-        checker = checks.padded if checks.padded.valid(np.vstack([start, goal])).all() else checks.plain
-        result = self.paths.plan(
-            checker,
-            start,
-            goal,
-            time_limit=self._deadline.bounded(params.time_limit),
-            simplify_time=self._deadline.bounded(params.simplify_time),
-            resolution=params.resolution,
-            vias=lambda: self._vias(arm, checker, start, goal),
-        )
-        if result.path is None:
-            problems.append(
-                _failure(
-                    "no_path",
-                    f"step {index}: {params.planner} found no path for {name} in {params.time_limit:g} s",
-                    step=index,
-                    object=name,
-                    arm=arm.name,
-                    planner_status=result.status,
-                )
+        clear = checks.padded.valid(np.vstack([start, goal])).all()
+        for checker in checks.allowed(strict=False) if clear else (checks.plain,):
+            result = self.paths.plan(
+                checker,
+                start,
+                goal,
+                time_limit=self._deadline.bounded(params.time_limit),
+                simplify_time=self._deadline.bounded(params.simplify_time),
+                resolution=params.resolution,
+                vias=lambda checker=checker: self._vias(arm, checker, start, goal),
             )
-        return result.path
+            if result.path is not None:
+                return result.path
+        problems.append(
+            _failure(
+                "no_path",
+                f"step {index}: {params.planner} found no path for {name} in {params.time_limit:g} s",
+                step=index,
+                object=name,
+                arm=arm.name,
+                planner_status=result.status,
+            )
+        )
+        return None
 
     def _vias(
         self, arm: Arm, checker: CollisionChecker, start: FloatArray, goal: FloatArray
