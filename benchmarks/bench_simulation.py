@@ -8,13 +8,12 @@ auto``); ``kuka_nested`` puts four cups on the tray as two nested pairs
 
 Each plan is simulated side by side, in the same run and process, with
 tampkit's settings (adaptive steps: 1/240 s while the robot knocks an
-object, 1/120 s while objects move, 1/60 s while it touches one that stays
-still, 1/30 s while only the robot moves in free space; steps span the
-waypoints where a trajectory runs straight on) and with ``uniform``: every step
-1/240 s, contacts looked at every other step and the robot solved with the
-objects' 16/2 iterations, as the simulator stepped before issue 8 (the rest
-as now: the URDF parsed once per process, idle joints welded, fixed links
-merged, cups of 12 wall slabs).
+object, 1/120 s while it touches one or objects move, 1/30 s while only the
+robot moves in free space; steps span the waypoints where a trajectory runs
+straight on) and with ``uniform``: every step 1/240 s, contacts looked at
+every other step and the robot solved with the objects' 16/2 iterations, as
+the simulator stepped before issue 8 (the rest as now: the URDF parsed once
+per process, idle joints welded, fixed links merged, cup parts built once).
 ``kuka_nested`` also runs with the settings a user would pick otherwise
 (SAPIEN's own 10 ms step and 10/1 solver iterations, and a fine 1 ms step)
 and with a friction-only grasp. Every run builds its simulator afresh,
@@ -57,7 +56,6 @@ TARGET_PER_CUP_S = {"kuka": 0.05, "justin": 0.08}
 UNIFORM = {
     "timestep": 1 / 240,
     "object_timestep": 1 / 240,
-    "near_timestep": 1 / 240,
     "robot_timestep": 1 / 240,
     "contact_interval": 1 / 120,
     "robot_solver_position_iterations": 16,
@@ -69,7 +67,6 @@ OTHER_SETTINGS = {
     "sapien_defaults": {
         "timestep": 0.01,
         "object_timestep": 0.01,
-        "near_timestep": 0.01,
         "robot_timestep": 0.01,
         "solver_position_iterations": 10,
         "solver_velocity_iterations": 1,
@@ -78,7 +75,6 @@ OTHER_SETTINGS = {
     "fine_step": {
         "timestep": 0.001,
         "object_timestep": 0.001,
-        "near_timestep": 0.001,
         "robot_timestep": 0.001,
         "solver_position_iterations": 10,
         "solver_velocity_iterations": 1,

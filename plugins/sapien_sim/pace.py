@@ -1,15 +1,14 @@
 """How long each physics step is: shortest while the robot knocks an object
 it does not hold (is within contact offset of it while it moves fast), short
-while objects move (falls, slides, a cup the fingers push or squeeze), a
-little longer while the robot touches an object that stays still, short
-enough near an object that a hand moves only a few millimetres per step, and
-long while only the robot (and what it holds) moves in free space.
+while the robot touches one or objects move by themselves, short enough
+near an object that a hand moves only a few millimetres per step, and long
+while only the robot (and what it holds) moves in free space.
 
-Fingers knocking a cup need the shortest steps; a falling, sliding or
-nesting cup needs short ones; fingers resting on or opening off a still cup
-need fewer; a fast hand must not swing past a cup's rim in one step; a
-stiffly driven arm moving through free space needs none of this, and it is
-where a plan spends most of its time.
+Fingers knocking a cup need the shortest steps; fingers closing on a cup
+and a falling, sliding or nesting cup need short ones; a fast hand must not
+swing past a cup's rim in one step; a stiffly driven arm moving through
+free space needs none of this, and it is where a plan spends most of its
+time.
 """
 
 from __future__ import annotations
@@ -31,8 +30,7 @@ class Pace:
         self._hands = hands
         self._touching = params.timestep
         self._fine = max(params.object_timestep, params.timestep)
-        self._near_still = max(params.near_timestep, self._fine)
-        self._coarse = max(params.robot_timestep, self._near_still)
+        self._coarse = max(params.robot_timestep, self._fine)
         self._rest_speed = params.rest_speed
         self._impact_speed = params.impact_speed
         self._near = params.near_distance
@@ -56,7 +54,7 @@ class Pace:
         self.quiet = fastest < self._rest_speed
         if near and fastest >= self._impact_speed:
             return self._touching
-        step = self._fine if not self.quiet else self._near_still if near else self._coarse
+        step = self._fine if near or not self.quiet else self._coarse
         return min(step, self._step_near_hands(bodies, elapsed))
 
     def _step_near_hands(

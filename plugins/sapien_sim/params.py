@@ -12,13 +12,12 @@ class SapienParams:
     Physics: a PhysX step is ``timestep`` long while the robot is within
     contact offset of an object it does not hold and some object's centre
     moves faster than ``impact_speed`` (a knock); ``object_timestep`` long while
-    such an object moves (falls, slides, tips, nests, is pushed by the
-    fingers); ``near_timestep`` long while the robot is that near one and
-    every object is at rest (fingers on or opening off a still cup); short
-    enough that a hand moves at most ``near_travel`` per step while it is
-    (or at its speed may soon be) within ``near_distance`` of one; and
-    ``robot_timestep`` long while only the robot and what it holds move in
-    free space (see :mod:`tampkit_plugins.sapien_sim.pace`). A step ends at
+    the robot is that near one (closes on it) or such an object moves by
+    itself (falls, slides, tips, nests); short enough that a hand moves at
+    most ``near_travel`` per step while it is (or at its speed may soon be)
+    within ``near_distance`` of one; and ``robot_timestep`` long while only
+    the robot and what it holds move in free space (see
+    :mod:`tampkit_plugins.sapien_sim.pace`). A step ends at
     each waypoint of a trajectory where spanning it would cut the corner by
     more than ``corner_tolerance`` (radians, or metres) in some joint: by
     default only where the path runs straight on (cutting even 1 mrad
@@ -68,7 +67,6 @@ class SapienParams:
 
     timestep: float = 1.0 / 240.0
     object_timestep: float = 1.0 / 120.0
-    near_timestep: float = 1.0 / 60.0
     robot_timestep: float = 1.0 / 30.0
     near_distance: float = 0.01
     near_travel: float = 0.005
@@ -83,9 +81,9 @@ class SapienParams:
     gripper_force: float = 40.0
     gripper_seconds: float = 0.4
     grasp: str = "attach"
-    cup_walls: int = 12
+    cup_walls: int = 16
     cup_wall: float = 0.004
-    nest_offset: float = 0.025
+    nest_offset: float = 0.027
     position_tolerance: float = 0.03
     max_tilt: float = 0.35
     fall_drop: float = 0.03
