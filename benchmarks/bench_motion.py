@@ -12,10 +12,12 @@ Compares, in the same run, the plugin's way against the previous one where there
   later ones (the robot's kinematics, IK solver and collision shapes cached);
 * the median solve per free motion for RRTConnect against RRT (direct and via-point
   motions included, as the planner sees them);
-* a whole 4-cup plan of tray_a per robot, and per placed cup.
+* a whole 4-cup plan of tray_a per robot, and per placed cup;
+* a one-cup plan of tray_a per robot (a one-cup run's motion stage), with and without
+  the clearance from the obstacles.
 
 Targets (issue 8): >= 20,000 checks/s; per placed cup <= 0.03 s with the KUKA and
-<= 0.06 s with Justin. The last line of output is JSON.
+<= 0.06 s with Justin; a one-cup plan with Justin <= 0.04 s. The last line of output is JSON.
 
     .venv/bin/python benchmarks/bench_motion.py
 """
@@ -198,15 +200,17 @@ def motion_solves(planner_name: str, scene_name: str, robot_name: str = "kuka") 
     return times, result.status.value if result.failure is None else result.failure.reason
 
 
-def whole_plan(robot_name: str = "kuka", repeats: int = 3) -> tuple[list[float], list[float]]:
+def whole_plan(
+    robot_name: str = "kuka", cups: int = 4, repeats: int = 3, **params: object
+) -> tuple[list[float], list[float]]:
     """Seconds (wall clock, and this process's CPU time: the machine may be shared) to plan
-    the 4-cup tray_a plan, once per seed."""
+    the tray_a plan of ``cups`` cups, once per seed, with ``params`` over the defaults."""
     scene, robot = load("tray_a", robot_name)
     wall, cpu = [], []
     for seed in range(repeats):
-        planner = build(ComponentContext(asdict(OmplParams()), scene, robot, seed))
+        planner = build(ComponentContext({**asdict(OmplParams()), **params}, scene, robot, seed))
         started, used = time.perf_counter(), time.process_time()
-        result = planner.plan(MotionRequest(tray_plan(scene)))
+        result = planner.plan(MotionRequest(tray_plan(scene, cups)))
         wall.append(time.perf_counter() - started)
         cpu.append(time.process_time() - used)
         assert result.status is StageStatus.OK, result.failure
@@ -229,6 +233,12 @@ def robot_figures(robot_name: str) -> dict[str, object]:
     figures["four_cup_plan_s_max"] = max(wall)
     figures["per_cup_s"] = statistics.median(wall) / 4
     figures["per_cup_cpu_s"] = statistics.median(cpu) / 4
+    # A one-cup plan is what a one-cup run's motion stage plans; side by side, without the
+    # clearance from the obstacles (what it costs).
+    for name, params in (("one_cup_plan", {}), ("one_cup_plan_no_clearance", {"clearance": 0.0})):
+        wall, cpu = whole_plan(robot_name, cups=1, repeats=7, **params)
+        figures[f"{name}_s"] = statistics.median(wall)
+        figures[f"{name}_cpu_s"] = statistics.median(cpu)
     return figures
 
 
@@ -237,7 +247,11 @@ def main() -> None:
     figures["validity"] = validity_rates()
     for robot_name in ("kuka", "justin"):
         figures[robot_name] = robot_figures(robot_name)
-    figures["targets"] = {"checks_per_s": 20000, "per_cup_s": {"kuka": 0.03, "justin": 0.06}}
+    figures["targets"] = {
+        "checks_per_s": 20000,
+        "per_cup_s": {"kuka": 0.03, "justin": 0.06},
+        "one_cup_plan_s": {"justin": 0.04},
+    }
     print(json.dumps(figures))
 
 

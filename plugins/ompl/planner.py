@@ -15,8 +15,9 @@ later placement of it.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -48,13 +49,19 @@ def _failure(reason: str, message: str, **details: Any) -> Failure:
     return Failure(Stage.MOTION, reason, message, details)
 
 
-@dataclass(frozen=True)
 class _Checkers:
     """A motion's collision checker, ``plain``, and the same keeping ``clearance`` from
-    the obstacles, ``padded``: the motion keeps the clearance wherever it can."""
+    the obstacles, ``padded`` (built from ``padding`` when first needed): the motion
+    keeps the clearance wherever it can."""
 
-    plain: CollisionChecker
-    padded: CollisionChecker
+    def __init__(self, plain: CollisionChecker, padding: Callable[[], CollisionChecker]) -> None:
+        self.plain = plain
+        self._padding = padding
+
+    @cached_property
+    def padded(self) -> CollisionChecker:
+        """The checker keeping the clearance."""
+        return self._padding()
 
     def allowed(self, strict: bool) -> tuple[CollisionChecker, ...]:
         """The padded checker, then, unless ``strict``, the plain one."""
@@ -640,14 +647,20 @@ class OmplMotionPlanner:
         Where the object in the hand moves from or to ``rest`` (a straight lift or lowering),
         it keeps the clearance only from the obstacles it is not within the clearance of
         there: what it stands on, or next to (the geometry put it there)."""
-        grow, margin = self.params.clearance, self.params.held_margin
-        grown = [o if o.name == name else _grown(o, grow) for o in checker.obstacles]
-        if not checker.holds:
-            return _Checkers(checker, checker.with_obstacles(grown))
-        near = None if rest is None else object_solid(self.scene.object(name), rest, shrink=-grow)
-        # The held object's solid is shrunk by held_margin: its obstacles grow by that too.
-        held = [o if near is not None and _overlaps(near, o) else _grown(o, grow + margin) for o in checker.obstacles]
-        return _Checkers(checker, checker.with_obstacles(grown, held))
+
+        def padding() -> CollisionChecker:
+            grow, margin = self.params.clearance, self.params.held_margin
+            grown = [o if o.name == name else _grown(o, grow) for o in checker.obstacles]
+            if not checker.holds:
+                return checker.with_obstacles(grown)
+            near = None if rest is None else object_solid(self.scene.object(name), rest, shrink=-grow)
+            # The held object's solid is shrunk by held_margin: its obstacles grow by that too.
+            held = [
+                o if near is not None and _overlaps(near, o) else _grown(o, grow + margin) for o in checker.obstacles
+            ]
+            return checker.with_obstacles(grown, held)
+
+        return _Checkers(checker, padding)
 
     def _start_in_collision(self, index: int, name: str, checker: CollisionChecker, q: FloatArray) -> Failure:
         pairs = checker.collisions(q)
@@ -688,7 +701,10 @@ _OMPL_SEED: list[int] = []
 
 def _seed_ompl(seed: int) -> None:
     """Seed OMPL's generator; OMPL takes a seed only before its first random number,
-    so later planners of the same process keep the first seed."""
+    so later planners of the same process keep the first seed. The ompl 2.0.1 binding
+    offers no way to reseed a planner's samplers per call: each sampler's generator is
+    seeded from the first seed as it is made, the state space has no sampler allocator
+    to set, and a Python override of ``allocDefaultStateSampler`` is never called."""
     from ompl import util as ou
 
     if not _OMPL_SEED:
