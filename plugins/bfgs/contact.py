@@ -74,7 +74,7 @@ class ContactPairs:
     def _candidates(self, positions: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """Per pair the overlap along each axis that could part it ((..., n_pairs, 3): x, y and z,
         or for two round objects the radial overlap twice and z), the horizontal offset of the first
-        from the second, its length, and the overlap's derivatives in the first's position."""
+        from the second, its length, and the vertical overlap's derivative in the first's height."""
         a, b = positions[..., self.first, :], positions[..., self.second, :]
         delta = a[..., :2] - b[..., :2]
         overlap_xy = self.half_first + self.half_second - np.abs(delta)

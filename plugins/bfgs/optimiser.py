@@ -3,8 +3,8 @@
 For a :class:`~tampkit.components.GeometryRequest` it maximises
 ``Pr(S|G)`` (Eq. 1) over the positions of the placed objects with BFGS,
 restarting from initial estimates drawn from the predicates' positive
-examples until the probability reaches the target or the restart budget or
-deadline runs out. A solution is accepted when every literal holds at the
+examples until the probability reaches the target or the request's budget of
+objective evaluations (or, as a safety net, its time) runs out. A solution is accepted when every literal holds at the
 model's threshold, no two objects collide (FCL) and no backtracking mask is
 strong there.
 """
@@ -235,7 +235,6 @@ class _Setup:
     placed: tuple[int, ...]
     nested: frozenset[tuple[int, int]]
     objective: Objective
-    contacts: ContactPairs
     anchors: dict[int, list[_Anchor]]
 
     @classmethod
@@ -265,7 +264,7 @@ class _Setup:
                 if lit.positive and len(lit.atom.args) == 2 and i in anchors:
                     translations = _matching_translations(request.model, group.predicate, group.base[row])
                     anchors[i].append(_Anchor(j, translations, number, row))
-        return cls(request, params, tuple(objects), poses, placed, nested, objective, contacts, anchors)
+        return cls(request, params, tuple(objects), poses, placed, nested, objective, anchors)
 
     def initial_variables(self, rng: np.random.Generator) -> FloatArray:
         """Initial positions: each placed object set relative to one of its
@@ -312,7 +311,7 @@ class _Setup:
         already drawn object (within a micrometre; a cup may sit in the cup it nests in)."""
         scenes = np.repeat(self.objective.positions_of(positions)[None], len(candidates), axis=0)
         scenes[:, i] = candidates
-        contacts = self.contacts
+        contacts = self.objective.contacts
         other = np.where(contacts.first == i, contacts.second, contacts.first)
         known = np.array([k not in self.placed or k in positions for k in range(len(self.objects))])
         checked = ((contacts.first == i) | (contacts.second == i)) & ~contacts.nested & known[other]

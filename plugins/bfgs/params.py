@@ -21,8 +21,8 @@ class BfgsParams:
     FCL calls it a collision. ``gradient_tolerance`` ends a BFGS run once the
     gradient (in nats per centimetre) is that small, or once ``Pr(S|G)``
     reaches ``target``. ``evaluations`` is a request's budget of objective
-    evaluations over all its restarts: when it is spent the request ends as
-    ``no_geometry`` with the best solution so far, so a plan whose geometry
+    evaluations over all its restarts: when it is spent the request ends, as
+    ``no_geometry`` unless a valid solution was found, so a plan whose geometry
     keeps failing gives way to the next plan quickly, after the same work
     (and so with the same outcome) however busy the machine. ``time_limit``
     caps one request's seconds (besides the run's deadline) as a safety net.

@@ -16,13 +16,13 @@ The kept points are laid out once per evaluator, so a call is a fixed set of
 array operations however far the atoms move (per-atom neighbour lists, rebuilt
 as queries move, cost more in Python than they save in kernel terms).
 
-The truncation is checked at every call: an atom whose kept points weigh less
-than ``e^MARGIN`` times an upper bound of the left-out ones (their largest
-constant part, their number, and the query's distance to the bounding box of
-their varying values give it; falling short happens
-for object sizes unlike any training example, or far from all of them) is
-evaluated with the full classifier instead, so the result is the full
-model's to within a relative ``e^-MARGIN``.
+The truncation is checked at every call. The left-out points fall into
+groups of one object-size pair (one constant part each); a group whose upper
+bound (its constant part, its number of points, and the query's distance to
+the bounding box of its varying values give it) comes within ``e^MARGIN`` of
+the kept points' sum is added to that atom's sum (this happens far from every
+matching example), so the result is the full model's to within a relative
+``e^-MARGIN``.
 """
 
 from __future__ import annotations
@@ -51,8 +51,8 @@ _Part = tuple[FloatArray, FloatArray]
 
 @dataclass(frozen=True)
 class _Segments:
-    """Kernel sums over R atoms laid out flat: segment ``2r`` holds atom r's positive
-    points and ``2r + 1`` its negative ones.
+    """Kernel sums over segments of points laid out flat (for the kept points, segment ``2r``
+    holds atom r's positive points and ``2r + 1`` its negative ones).
 
     With ``s`` the kernel scale, each segment's targets are centred on their mean ``m``
     (``u_i = t_i - m``, and a query ``v = q - m``), and the exponent is expanded as
@@ -72,7 +72,7 @@ class _Segments:
 
     @classmethod
     def of(cls, parts: list[_Part], scale: float) -> _Segments:
-        """Segments from the parts of atoms 0, 1, ... (positives then negatives of each)."""
+        """Segments from their parts, in order."""
         lengths = np.array([len(constant) for constant, _ in parts], dtype=np.intp)
         starts = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
         means = np.array([targets.mean(axis=0) for _, targets in parts])
@@ -90,10 +90,11 @@ class _Segments:
         )
 
     def log_sums(self, queries: FloatArray, gradient: bool) -> tuple[FloatArray, FloatArray | None]:
-        """Per segment, ``log sum_i exp(c_i - s ||q - t_i||^2)`` and (if asked) its gradient in q."""
+        """Per segment, ``log sum_i exp(c_i - s ||q - t_i||^2)`` at its query (one row of ``queries``
+        per segment) and, if asked, its gradient in q."""
         # Single precision: after the shift every term lies in [0, 1], and the kept exponents are
         # within CUTOFF of each other, so float32 loses nothing that matters and halves the traffic.
-        local = queries.repeat(2, axis=0) - self.means
+        local = queries - self.means
         spread = np.repeat(local.astype(np.float32), self.lengths, axis=0)
         exponent = self.offset.copy()
         for d in range(local.shape[1]):
@@ -110,11 +111,46 @@ class _Segments:
         return logs, 2.0 * self.scale * (weighted / totals[:, None] - local)
 
 
+@dataclass(frozen=True)
+class ExampleGroups:
+    """One class's training examples (in the space the kernel sees) grouped by their constant
+    columns, an object-size pair each: the groups' constant values, each example's group, its
+    varying values, and per group those values and their bounding box."""
+
+    fixed: IntArray
+    sizes: FloatArray
+    label: IntArray
+    values: FloatArray
+    grouped: tuple[FloatArray, ...]
+    low: FloatArray
+    high: FloatArray
+
+    @classmethod
+    def of(cls, examples: FloatArray, varying: slice) -> ExampleGroups:
+        """The groups of ``examples`` (n, D) whose columns outside ``varying`` are constant."""
+        constant = np.ones(examples.shape[1], dtype=bool)
+        constant[varying] = False
+        fixed = np.flatnonzero(constant)
+        rounded = np.ascontiguousarray(np.round(examples[:, fixed], 9))
+        rows = rounded.view(np.dtype((np.void, rounded.itemsize * len(fixed)))).ravel()
+        _, first, label = np.unique(rows, return_index=True, return_inverse=True)
+        label = np.ravel(label)
+        values = examples[:, varying]
+        grouped = tuple(values[label == g] for g in range(len(first)))
+        low = np.array([members.min(axis=0) for members in grouped])
+        high = np.array([members.max(axis=0) for members in grouped])
+        return cls(fixed, rounded[first], label, values, grouped, low, high)
+
+    def part(self, group: int, constant: float) -> _Part:
+        """A group's points with their constant exponent."""
+        return np.full(len(self.grouped[group]), constant), self.grouped[group]
+
+
 class ConditionalEvaluator:
     """``Pr(C|G)`` for N atoms whose features differ from ``base`` only in ``varying``.
 
-    ``positives`` and ``negatives`` are the training examples in the space the
-    kernel sees (already scaled by the feature ``weights``); ``base`` are the
+    ``classes`` are the positive and negative training examples in the space the
+    kernel sees (already scaled by the feature ``weights``), grouped; ``base`` are the
     atoms' unweighted feature rows (N, D); calls take the unweighted varying
     values (N, len(varying)) and return a :class:`PredicateEvaluation` whose
     gradients are with respect to those values.
@@ -122,52 +158,50 @@ class ConditionalEvaluator:
 
     def __init__(
         self,
-        positives: FloatArray,
-        negatives: FloatArray,
+        classes: tuple[ExampleGroups, ExampleGroups],
         weights: FloatArray,
         bandwidth: float,
         base: FloatArray,
         varying: slice,
     ) -> None:
         base = np.atleast_2d(np.asarray(base, dtype=np.float64))
-        if base.ndim != 2 or base.shape[1] != positives.shape[1]:
-            raise ValueError(f"expected {positives.shape[1]}-D feature rows, got shape {base.shape}")
+        fixed = classes[0].fixed
+        if base.ndim != 2 or base.shape[1] != len(weights):
+            raise ValueError(f"expected {len(weights)}-D feature rows, got shape {base.shape}")
         self._scale = 1.0 / bandwidth**2
         self._weights = weights[varying]
-        columns = np.arange(positives.shape[1])
-        fixed = np.setdiff1d(columns, columns[varying])
         keys, inverse = np.unique(np.round((base * weights)[:, fixed], 9), axis=0, return_inverse=True)
         self._key = np.ravel(inverse)
-        # Per distinct constant part and class: every point, and the kept ones with the left-out ones' bound.
-        self._all: list[list[_Part]] = []
+        # Per distinct constant part and class: the kept points, and the left-out groups.
         near: list[list[_Part]] = []
-        bounds, lows, highs = [], [], []
+        left: list[list[list[tuple[float, int]]]] = []
         for key in keys:
-            self._all.append([])
             near.append([])
-            for examples in (positives, negatives):
-                constant = -((examples[:, fixed] - key) ** 2).sum(axis=1) * self._scale
-                values = examples[:, varying]
-                # Sizes unlike any example's (no point within CUTOFF of an exact match) keep every point.
+            left.append([])
+            for groups in classes:
+                constant = -((groups.sizes - key) ** 2).sum(axis=1) * self._scale
+                # Sizes unlike any example's (no group within CUTOFF of an exact match) keep every point.
                 keep = constant >= (constant.max() - CUTOFF if constant.max() > -CUTOFF else -np.inf)
-                self._all[-1].append((constant, values))
-                near[-1].append((constant[keep], values[keep]))
-                if keep.all():
-                    bounds.append(-np.inf)
-                    lows.append(np.zeros(values.shape[1]))
-                    highs.append(np.zeros(values.shape[1]))
-                else:
-                    bounds.append(float(constant[~keep].max() + np.log((~keep).sum())))
-                    lows.append(values[~keep].min(axis=0))
-                    highs.append(values[~keep].max(axis=0))
+                kept = np.flatnonzero(keep[groups.label])
+                near[-1].append((constant[groups.label[kept]], groups.values[kept]))
+                left[-1].append([(float(constant[g]), int(g)) for g in np.flatnonzero(~keep)])
         self._near_parts = [part for k in self._key for part in near[k]]
         self._near = _Segments.of(self._near_parts, self._scale)
-        # Per segment of the near layout: the left-out points' bound and bounding box.
-        self._bounds = np.array(bounds).reshape(-1, 2)[self._key].ravel()
-        self._low = np.array(lows).reshape(len(keys), 2, -1)[self._key].reshape(2 * len(base), -1)
-        self._high = np.array(highs).reshape(len(keys), 2, -1)[self._key].reshape(2 * len(base), -1)
-        self._log_counts = np.log([len(positives), len(negatives)])
-        self._exact: dict[tuple[int, ...], _Segments] = {}
+        # The left-out groups of every segment of the near layout, flat: which segment, the group's
+        # constant part and points, and the bound and bounding box of its terms.
+        entries = [
+            (segment, constant, group, cls)
+            for segment, (k, cls) in enumerate((k, cls) for k in self._key for cls in (0, 1))
+            for constant, group in left[k][cls]
+        ]
+        self._left_segment = np.array([e[0] for e in entries], dtype=np.intp)
+        self._left_parts = [classes[cls].part(group, constant) for _, constant, group, cls in entries]
+        self._left_bound = np.array([constant[0] + np.log(len(constant)) for constant, _ in self._left_parts])
+        k = len(self._weights)
+        self._left_low = np.array([classes[cls].low[group] for _, _, group, cls in entries]).reshape(-1, k)
+        self._left_high = np.array([classes[cls].high[group] for _, _, group, cls in entries]).reshape(-1, k)
+        self._log_counts = np.log([len(groups.label) for groups in classes])
+        self._extra: dict[tuple[int, ...], _Segments] = {}
 
     @property
     def size(self) -> int:
@@ -197,24 +231,35 @@ class ConditionalEvaluator:
         """Evaluate the atoms with their varying columns set to ``values`` (N, k)."""
         queries = np.asarray(values, dtype=np.float64) * self._weights
         doubled = queries.repeat(2, axis=0)
-        logs, grads = self._near.log_sums(queries, gradient)
-        outside = np.maximum(self._low - doubled, 0.0) + np.maximum(doubled - self._high, 0.0)
-        bounds = self._bounds - (outside**2).sum(axis=1) * self._scale
-        unsure = np.flatnonzero((logs < bounds + MARGIN).reshape(-1, 2).any(axis=1))
-        if len(unsure):
-            rows = tuple(int(r) for r in unsure)
-            exact = self._exact.get(rows)
-            if exact is None:
-                exact = self._exact[rows] = _Segments.of(
-                    [part for r in rows for part in self._all[self._key[r]]], self._scale
-                )
-            exact_logs, exact_grads = exact.log_sums(queries[unsure], gradient)
-            segments = np.stack([2 * unsure, 2 * unsure + 1], axis=1).ravel()
-            logs[segments] = exact_logs
-            if grads is not None and exact_grads is not None:
-                grads[segments] = exact_grads
+        logs, grads = self._near.log_sums(doubled, gradient)
+        if len(self._left_segment):
+            at = doubled[self._left_segment]
+            outside = np.maximum(self._left_low - at, 0.0) + np.maximum(at - self._left_high, 0.0)
+            bounds = self._left_bound - (outside**2).sum(axis=1) * self._scale
+            needed = np.flatnonzero(bounds + MARGIN > logs[self._left_segment])
+            if len(needed):
+                logs, grads = self._add_groups(needed, at[needed], logs, grads)
         logs = logs.reshape(-1, 2) - self._log_counts
         if grads is None:
             return evaluation_from_densities(LogDensities(logs[:, 0], logs[:, 1]))
         grads = grads * self._weights
         return evaluation_from_densities(LogDensities(logs[:, 0], logs[:, 1], grads[0::2], grads[1::2]))
+
+    def _add_groups(
+        self, needed: IntArray, queries: FloatArray, logs: FloatArray, grads: FloatArray | None
+    ) -> tuple[FloatArray, FloatArray | None]:
+        """The segments' sums and gradients with the ``needed`` left-out groups added in."""
+        rows = tuple(int(n) for n in needed)
+        extra = self._extra.get(rows)
+        if extra is None:
+            extra = self._extra[rows] = _Segments.of([self._left_parts[n] for n in rows], self._scale)
+        extra_logs, extra_grads = extra.log_sums(queries, grads is not None)
+        segments = self._left_segment[needed]
+        total = logs.copy()
+        np.logaddexp.at(total, segments, extra_logs)
+        if grads is None or extra_grads is None:
+            return total, None
+        # The gradient of a log sum is the sum-weighted mean of its parts' gradients.
+        combined = grads * np.exp(logs - total)[:, None]
+        np.add.at(combined, segments, np.exp(extra_logs - total[segments])[:, None] * extra_grads)
+        return total, combined

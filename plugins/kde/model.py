@@ -10,7 +10,7 @@ from types import MappingProxyType
 import numpy as np
 import numpy.typing as npt
 from tampkit_plugins.kde.classifier import KdeClassifier
-from tampkit_plugins.kde.conditional import ConditionalEvaluator
+from tampkit_plugins.kde.conditional import ConditionalEvaluator, ExampleGroups
 from tampkit_plugins.kde.crossval import choose_bandwidth
 from tampkit_plugins.kde.dataset import LabelledDataset, feature_columns, load_dataset
 from tampkit_plugins.kde.generate import DATA_DIR
@@ -89,6 +89,7 @@ class KdePredicateModel:
         self.predicates = MappingProxyType(dict(predicates))
         self._signatures = MappingProxyType({name: p.signature for name, p in predicates.items()})
         self._threshold = threshold
+        self._groups: dict[tuple[str, int | None, int | None], tuple[ExampleGroups, ExampleGroups]] = {}
 
     @classmethod
     def from_params(cls, params: KdeParams) -> KdePredicateModel:
@@ -118,15 +119,15 @@ class KdePredicateModel:
         """A fast evaluator of ``predicate`` for atoms whose features differ from ``base`` (N, D) only in the
         ``varying`` columns (see :mod:`tampkit_plugins.kde.conditional`)."""
         learned = self._learned(predicate)
-        dataset = learned.weighted_dataset
-        return ConditionalEvaluator(
-            dataset.positives,
-            dataset.negatives,
-            learned.weights,
-            learned.bandwidth,
-            base,
-            varying,
-        )
+        key = (predicate, varying.start, varying.stop)
+        classes = self._groups.get(key)
+        if classes is None:
+            dataset = learned.weighted_dataset
+            classes = self._groups[key] = (
+                ExampleGroups.of(dataset.positives, varying),
+                ExampleGroups.of(dataset.negatives, varying),
+            )
+        return ConditionalEvaluator(classes, learned.weights, learned.bandwidth, base, varying)
 
     def _learned(self, predicate: str) -> LearnedPredicate:
         learned = self.predicates.get(predicate)
