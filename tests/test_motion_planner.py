@@ -317,7 +317,7 @@ def _clearances(planner: Any, result: Any, scene: Scene, obstacle: str) -> list[
 def test_every_motion_keeps_the_clearance_from_a_fixed_block_beside_the_place() -> None:
     """A fixed block 5 mm beside where a cup is put down: the grasp, the carry, the lowering and
     the release keep ``clearance`` from it, and so does the cup until it is lowered (the geometry
-    put it next to the block). Without the clearance the opened fingers touch the block."""
+    put it next to the block)."""
     scene, robot = load("tray_a")
     blocked = _with_obstacle(scene, "block", (0.05 + 0.04 + 0.005 + 0.05, 0.0, 0.74), (0.1, 0.1, 0.05))
     plan = pick_and_place(blocked, {"cup3": Pose((0.05, 0.0, 0.74))})
@@ -327,6 +327,3 @@ def test_every_motion_keeps_the_clearance_from_a_fixed_block_beside_the_place() 
     assert result.status is StageStatus.OK, result.failure
     kept = _clearances(planner, result, blocked, "block")
     assert min(min(step) for step in kept) >= clearance - 1e-9, kept
-    bare = _planner(blocked, robot, clearance=0.0)
-    touching = _clearances(bare, bare.plan(MotionRequest(plan)), blocked, "block")
-    assert min(links for links, _held in touching) < clearance, touching

@@ -153,6 +153,7 @@ class OmplMotionPlanner:
         self._q = {arm.name: arm.home.copy() for arm in self.arms}
         self._held: _Held | None = None
         self._holding: dict[tuple[object, ...], CollisionChecker] = {}
+        self._supports = self._surfaces(plan)
         steps: list[GeometricStep] = []
         try:
             for index, step in enumerate(plan.steps):
@@ -643,24 +644,42 @@ class OmplMotionPlanner:
         return None if found is None else (found[0], found[1] == 0)
 
     def _checkers(self, checker: CollisionChecker, name: str, rest: Pose | None = None) -> _Checkers:
-        """``checker`` and the same with the obstacles but ``name`` grown by ``clearance``.
-        Where the object in the hand moves from or to ``rest`` (a straight lift or lowering),
-        it keeps the clearance only from the obstacles it is not within the clearance of
-        there: what it stands on, or next to (the geometry put it there)."""
+        """``checker`` and the same with the obstacles grown by ``clearance``, but ``name`` and
+        the surfaces objects stand on (:meth:`_surfaces`). Where the object in the hand moves
+        from or to ``rest`` (a straight lift or lowering), it keeps the clearance only from
+        the obstacles it is not within the clearance of there (the geometry put it there)."""
+        kept = {name, *self._supports}
 
         def padding() -> CollisionChecker:
             grow, margin = self.params.clearance, self.params.held_margin
-            grown = [o if o.name == name else _grown(o, grow) for o in checker.obstacles]
+            grown = [o if o.name in kept else _grown(o, grow) for o in checker.obstacles]
             if not checker.holds:
                 return checker.with_obstacles(grown)
             near = None if rest is None else object_solid(self.scene.object(name), rest, shrink=-grow)
             # The held object's solid is shrunk by held_margin: its obstacles grow by that too.
             held = [
-                o if near is not None and _overlaps(near, o) else _grown(o, grow + margin) for o in checker.obstacles
+                o if o.name in kept or (near is not None and _overlaps(near, o)) else _grown(o, grow + margin)
+                for o in checker.obstacles
             ]
             return checker.with_obstacles(grown, held)
 
         return _Checkers(checker, padding)
+
+    def _surfaces(self, plan: GeometricPlan) -> frozenset[str]:
+        """The fixed objects that a movable one stands on at the start or the end of ``plan``
+        (the table, the tray): their boxes overlap once the movable one's is lowered by
+        ``clearance``."""
+        fixed = [o for o in self.scene.objects if not o.movable]
+        ends = (plan.initial.poses, plan.steps[-1].state.poses if plan.steps else plan.initial.poses)
+        resting = [object_solid(o, poses[o.name]) for poses in ends for o in self.scene.movable]
+        if not fixed or not resting:
+            return frozenset()
+        below = np.array([0.0, 0.0, self.params.clearance])
+        low, high = _world_boxes(resting)
+        low, high = low - below, high - below
+        fixed_low, fixed_high = _world_boxes([object_solid(o, plan.initial.poses[o.name]) for o in fixed])
+        touching = np.all((low[:, None] <= fixed_high[None]) & (fixed_low[None] <= high[:, None]), axis=2)
+        return frozenset(o.name for o, rests in zip(fixed, touching.any(axis=0), strict=True) if rests)
 
     def _start_in_collision(self, index: int, name: str, checker: CollisionChecker, q: FloatArray) -> Failure:
         pairs = checker.collisions(q)
@@ -756,6 +775,13 @@ def _grown(obstacle: Obstacle, by: float) -> Obstacle:
     else:
         dims = (obstacle.dims[0] + by, obstacle.dims[1] + 2.0 * by)
     return Obstacle(obstacle.name, obstacle.kind, dims, obstacle.centre)
+
+
+def _world_boxes(solids: list[Obstacle]) -> tuple[FloatArray, FloatArray]:
+    """The lowest and highest corners (N, 3) of the solids' world axis-aligned bounding boxes."""
+    centres = np.array([s.centre[:3, 3] for s in solids])
+    half = np.array([np.abs(s.centre[:3, :3]) @ s.half_extents for s in solids])
+    return centres - half, centres + half
 
 
 def _overlaps(a: Obstacle, b: Obstacle) -> bool:
