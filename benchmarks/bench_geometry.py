@@ -1,11 +1,17 @@
-"""Speed of the ``bfgs`` geometry optimiser.
+"""Speed of the ``bfgs`` geometry optimiser, side by side with the budget a user would set instead.
 
-Two cases, each solved for several seeds with the closed-world literals a plan's
-final state asks for (as :mod:`tampkit.regression` builds them):
+Each case is solved for several seeds with the closed-world literals a plan's final state asks for
+(as :mod:`tampkit.regression` builds them), every cup on the tray:
 
-* one cup onto the empty tray of ``tray_a`` (targets: median <= 0.3 s);
-* four cups onto the most cluttered tray: ``tray_f`` when it exists, else
-  ``tray_a`` with the obstacles listed below put on its tray (target: <= 10 s).
+* one cup on each bundled tray (targets: median <= 0.04 s);
+* four cups on ``tray_f``, the most cluttered tray with room for four (target: <= 10 s);
+* four cups on ``tray_d``, which has room for three: the request must fail, and what that costs
+  decides how soon the planner moves on to a plan that nests a cup.
+
+Two settings, alternating seed by seed so that both see the same load: ``budget`` is
+``conf/optimiser/bfgs.yaml`` (a count of objective evaluations per request); ``time_limit`` the
+same optimiser with the earlier wall-clock budget instead (3 s, unbounded evaluations), whose
+outcome on a failing request depends on how busy the machine is.
 
 Prints its figures as JSON on the last line: ``.venv/bin/python benchmarks/bench_geometry.py``
 """
@@ -15,94 +21,94 @@ from __future__ import annotations
 import json
 import statistics
 import time
+from typing import Any
 
 from omegaconf import OmegaConf
 from tampkit_plugins.bfgs import build as build_optimiser
 from tampkit_plugins.kde import build as build_model
 
 from tampkit import resources
-from tampkit.components import ComponentContext, GeometryRequest, StageStatus
+from tampkit.components import ComponentContext, GeometryOptimiser, GeometryRequest, PredicateModel, StageStatus
 from tampkit.loading import scene_from_config
 from tampkit.mapping import literals_for
 from tampkit.model import Atom, GeometricState, Scene, SymbolicState
 
 SEEDS = range(5)
-CLUTTER = {
-    "obstacle1": {"size": [0.10, 0.10, 0.06], "position": [-0.08, 0.07, 0.74]},
-    "obstacle2": {"size": [0.06, 0.06, 0.12], "position": [0.16, -0.08, 0.74]},
-    "obstacle3": {"size": [0.16, 0.06, 0.08], "position": [0.02, -0.10, 0.74]},
-}
-TARGETS = {"one_cup_median_s": 0.3, "four_cups_cluttered_median_s": 10.0}
+TRAYS = ("tray_a", "tray_b", "tray_c", "tray_d", "tray_e", "tray_f")
+TARGETS = {"one_cup_median_s": 0.04, "four_cups_tray_f_median_s": 10.0}
+TIME_LIMITED = {"evaluations": 10**9, "time_limit": 3.0}
+"""The earlier settings: no evaluation budget, three seconds per request."""
 
 
-def _scene(name: str, cups: int, clutter: bool) -> Scene:
+def _scene(name: str, cups: int) -> Scene:
+    """A bundled scene (its ``defaults`` merged in) with its first ``cups`` cups."""
     config = OmegaConf.load(resources.config_dir() / "scene" / f"{name}.yaml")
     for base in config.pop("defaults", []):
         if base != "_self_":
             config = OmegaConf.merge(OmegaConf.load(resources.config_dir() / "scene" / f"{base}.yaml"), config)
-    node = OmegaConf.to_container(config, resolve=True)
-    assert isinstance(node, dict)
+    node: dict[str, Any] = OmegaConf.to_container(config, resolve=True)  # type: ignore[assignment]
     for spec in node["objects"].values():
         spec.setdefault("shape", "box")
         spec.setdefault("movable", False)
         spec.setdefault("properties", [])
         spec["pose"] = {"orientation": [1.0, 0.0, 0.0, 0.0], **spec["pose"]}
-    if clutter:
-        for obstacle, spec in CLUTTER.items():
-            node["objects"][obstacle] = {
-                "type": "obstacle",
-                "size": spec["size"],
-                "shape": "box",
-                "movable": False,
-                "properties": [],
-                "pose": {"position": spec["position"], "orientation": [1.0, 0.0, 0.0, 0.0]},
-            }
     node["cups"] = cups
     return scene_from_config(node)
 
 
-def _time_case(scene: Scene, model: object, optimiser: object) -> dict[str, object]:
+def _requests(scene: Scene, model: PredicateModel) -> list[GeometryRequest]:
+    """One request per seed placing every cup on the tray."""
     cups = [o.name for o in scene.objects if o.type == "cup"]
     goal = SymbolicState.of([Atom("above", (c, "tray")) for c in cups] + [Atom("touching", (c, "tray")) for c in cups])
-    literals = tuple(literals_for(model, scene, goal, cups))  # type: ignore[arg-type]
+    literals = tuple(literals_for(model, scene, goal, cups))
     fixed = GeometricState({n: p for n, p in scene.initial.poses.items() if n not in cups})
-    times, probabilities, solved = [], [], 0
-    for seed in SEEDS:
-        request = GeometryRequest(scene, model, tuple(cups), fixed, literals, seed=seed)  # type: ignore[arg-type]
-        start = time.perf_counter()
-        result = optimiser.solve(request)  # type: ignore[attr-defined]
-        times.append(time.perf_counter() - start)
-        probabilities.append(result.probability)
-        solved += result.status is StageStatus.OK
+    return [GeometryRequest(scene, model, tuple(cups), fixed, literals, seed=seed) for seed in SEEDS]
+
+
+def _time_case(requests: list[GeometryRequest], optimisers: dict[str, GeometryOptimiser]) -> dict[str, object]:
+    """Median and largest seconds per setting, with how many requests each solved."""
+    times: dict[str, list[float]] = {name: [] for name in optimisers}
+    solved = dict.fromkeys(optimisers, 0)
+    for request in requests:
+        for name, optimiser in optimisers.items():
+            start = time.perf_counter()
+            result = optimiser.solve(request)
+            times[name].append(time.perf_counter() - start)
+            solved[name] += result.status is StageStatus.OK
     return {
-        "literals": len(literals),
-        "median_s": round(statistics.median(times), 4),
-        "max_s": round(max(times), 4),
-        "solved": f"{solved}/{len(SEEDS)}",
-        "median_probability": round(statistics.median(probabilities), 4),
+        "literals": len(requests[0].literals),
+        **{
+            name: {
+                "median_s": round(statistics.median(seconds), 4),
+                "max_s": round(max(seconds), 4),
+                "solved": f"{solved[name]}/{len(requests)}",
+            }
+            for name, seconds in times.items()
+        },
     }
 
 
 def main() -> None:
     params = OmegaConf.to_container(OmegaConf.load(resources.config_dir() / "predicates" / "kde.yaml").params)
-    bfgs_params = OmegaConf.to_container(OmegaConf.load(resources.config_dir() / "optimiser" / "bfgs.yaml").params)
-    one = _scene("tray_a", 1, clutter=False)
-    cluttered_name = "tray_f" if (resources.config_dir() / "scene" / "tray_f.yaml").exists() else "tray_a"
-    four = _scene(cluttered_name, 4, clutter=cluttered_name == "tray_a")
-    model = build_model(ComponentContext(params=params, scene=one, robot=None, seed=0))  # type: ignore[arg-type]
-    optimiser = build_optimiser(ComponentContext(params=bfgs_params, scene=one, robot=None, seed=0))  # type: ignore[arg-type]
-    optimiser.solve(GeometryRequest(one, model, (), one.initial, ()))
-    figures = {
-        "one_cup_empty_tray": _time_case(one, model, optimiser),
-        "four_cups_cluttered": {
-            "scene": cluttered_name + (" + clutter" if cluttered_name == "tray_a" else ""),
-            **_time_case(four, model, optimiser),
-        },
-        "targets": TARGETS,
+    bfgs_params: dict[str, Any] = OmegaConf.to_container(  # type: ignore[assignment]
+        OmegaConf.load(resources.config_dir() / "optimiser" / "bfgs.yaml").params
+    )
+    first = _scene("tray_a", 1)
+    model = build_model(ComponentContext(params=params, scene=first, robot=None, seed=0))  # type: ignore[arg-type]
+    optimisers = {
+        name: build_optimiser(ComponentContext(params=settings, scene=first, robot=None, seed=0))  # type: ignore[arg-type]
+        for name, settings in (("budget", bfgs_params), ("time_limit", {**bfgs_params, **TIME_LIMITED}))
     }
+    for optimiser in optimisers.values():
+        optimiser.solve(GeometryRequest(first, model, (), first.initial, ()))
+    figures: dict[str, object] = {
+        f"one_cup_{tray}": _time_case(_requests(_scene(tray, 1), model), optimisers) for tray in TRAYS
+    }
+    figures["four_cups_tray_f"] = _time_case(_requests(_scene("tray_f", 4), model), optimisers)
+    figures["four_cups_tray_d_no_room"] = _time_case(_requests(_scene("tray_d", 4), model), optimisers)
     for case, numbers in figures.items():
-        if case != "targets":
-            print(f"{case}: {numbers}")
+        print(f"{case}: {numbers}")
+    figures["targets"] = TARGETS
     print(json.dumps(figures))
 
 
