@@ -9,11 +9,10 @@ auto``); ``kuka_nested`` puts four cups on the tray as two nested pairs
 Each plan is simulated side by side, in the same run and process, with
 tampkit's settings (adaptive steps: 1/240 s while the robot knocks an
 object, 1/120 s while it touches one or objects move, 1/30 s while only the
-robot moves in free space; steps span the waypoints where a trajectory runs
-straight on) and with ``uniform``: every step 1/240 s, contacts looked at
-every other step and the robot solved with the objects' 16/2 iterations, as
-the simulator stepped before issue 8 (the rest as now: the URDF parsed once
-per process, idle joints welded, fixed links merged, cup parts built once).
+robot moves in free space) and with ``uniform``: every step 1/240 s,
+contacts looked at every other step and the robot solved with the objects'
+16/2 iterations, as the simulator stepped before issue 8 (the rest as now:
+the URDF parsed once per process, idle joints welded, fixed links merged).
 ``kuka_nested`` also runs with the settings a user would pick otherwise
 (SAPIEN's own 10 ms step and 10/1 solver iterations, and a fine 1 ms step)
 and with a friction-only grasp. Every run builds its simulator afresh,

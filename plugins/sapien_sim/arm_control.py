@@ -63,15 +63,6 @@ class TrajectoryProfile:
         """The last waypoint."""
         return self._points[-1]
 
-    def corners(self, longest_step: float, tolerance: float) -> list[float]:
-        """The times of the waypoints that no step up to ``longest_step`` long may span:
-        the first, the last, and each where the velocity changes so much that such a
-        step, driving straight to where the trajectory is at its end, would cut the
-        corner by more than ``tolerance`` in some joint (by ``|dv| * step / 4`` at most)."""
-        change = np.abs(np.diff(self._velocities, axis=0)).max(axis=1, initial=0.0)
-        inner = [t for t, dv in zip(self._times[1:-1], change, strict=True) if dv * longest_step / 4 > tolerance]
-        return [self._times[0], *inner, self._times[-1]]
-
     def segment(self, t: float) -> int:
         """The index of the segment that holds time ``t``; ``-1`` once the trajectory is over."""
         if t >= self.duration or len(self._times) < 2:

@@ -240,7 +240,7 @@ class Execution:
             profile.duration + self.params.hold_seconds,
             rules,
             lambda end: drive(end - start),
-            breaks=[start + t for t in profile.corners(self.pace.longest, self.params.corner_tolerance)],
+            breaks=[start + t for t in profile.times],
         )
         if failure is not None:
             return failure
@@ -274,8 +274,8 @@ class Execution:
     ) -> Failure | None:
         """Step the physics for ``seconds`` (or until ``until`` holds), watching contacts;
         ``before_step`` gets the time at which each step will end. No step
-        spans one of the sorted times ``breaks`` (a trajectory's sharp corners,
-        which a long step would cut)."""
+        spans one of the sorted times ``breaks`` (a trajectory's waypoints,
+        whose corners a long step would cut)."""
         end = self.time + max(seconds, self.params.timestep)
         shortest = self.params.timestep / 2
         following = iter([*breaks, end])

@@ -38,8 +38,6 @@ class Pace:
         self._judged_at = -math.inf
         self._last_hands: list[list[float]] = []
         self._asleep: dict[physx.PhysxRigidDynamicComponent, list[float]] = {}
-        self.longest = self._coarse
-        """The longest step this pace takes."""
         self.quiet = False
         """Whether the centre of every object but the held one was at rest when last judged."""
 

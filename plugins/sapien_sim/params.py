@@ -13,18 +13,13 @@ class SapienParams:
     contact offset of an object it does not hold and some object's centre
     moves faster than ``impact_speed`` (a knock); ``object_timestep`` long while
     the robot is that near one (closes on it) or such an object moves by
-    itself (falls, slides, tips, nests); short enough that a hand moves at
-    most ``near_travel`` per step while it is (or at its speed may soon be)
+    itself (falls, slides, tips, nests); short enough that a hand moves at most
+    ``near_travel`` per step while it is (or at its speed may soon be)
     within ``near_distance`` of one; and ``robot_timestep`` long while only
     the robot and what it holds move in free space (see
-    :mod:`tampkit_plugins.sapien_sim.pace`). A step ends at
-    each waypoint of a trajectory where spanning it would cut the corner by
-    more than ``corner_tolerance`` (radians, or metres) in some joint: by
-    default only where the path runs straight on (cutting even 1 mrad
-    corners made a finger graze a wall in a tray F plan that 1/240 s steps
-    execute cleanly). ``solver_position_iterations`` and
-    ``solver_velocity_iterations`` set the contact solver's effort per step
-    for the objects (and for the robot while it holds or touches one);
+    :mod:`tampkit_plugins.sapien_sim.pace`). ``solver_position_iterations``
+    and ``solver_velocity_iterations`` set the contact solver's effort per
+    step for the objects (and for the robot while it holds or touches one);
     ``robot_solver_position_iterations`` and
     ``robot_solver_velocity_iterations`` for the robot on its own, whose
     stiff drives need little. ``friction`` is the static and dynamic
@@ -70,7 +65,6 @@ class SapienParams:
     robot_timestep: float = 1.0 / 30.0
     near_distance: float = 0.01
     near_travel: float = 0.005
-    corner_tolerance: float = 1.0e-6
     solver_position_iterations: int = 16
     solver_velocity_iterations: int = 2
     robot_solver_position_iterations: int = 4
