@@ -144,13 +144,14 @@ class Arm:
         offset: FloatArray,
         steps: int,
         resolution: float,
+        numeric: bool = True,
     ) -> tuple[FloatArray, int] | None:
         """:meth:`straight` free for the first of ``checkers`` that passes the whole line,
-        and that checker's index."""
+        and that checker's index (``numeric``: as :meth:`IkSolver.along` takes it)."""
         tool = self.open.tool(start)[0]
         targets = np.repeat(tool[None], steps, axis=0)
         targets[:, :3, 3] += np.linspace(1.0 / steps, 1.0, steps)[:, None] * offset
-        q = self.solver.along(targets, start)
+        q = self.solver.along(targets, start, numeric)
         if q is None:
             return None
         path = np.vstack([start[None], q])

@@ -121,12 +121,13 @@ class IkSolver:
         q, inside = nearest_turns(q, reference, self.kinematics.lower, self.kinematics.upper)
         return q, reached & inside
 
-    def along(self, targets: FloatArray, start: FloatArray) -> FloatArray | None:
+    def along(self, targets: FloatArray, start: FloatArray, numeric: bool = True) -> FloatArray | None:
         """Configurations (T, n) for a sequence of nearby targets, each the solution nearest the
         one before (``start`` before the first), or ``None`` where a target is out of reach.
-        A 7-DOF arm keeps its third joint where it can, else the numeric solver moves it too."""
+        A 7-DOF arm keeps its third joint where it can, else (if ``numeric``) the numeric
+        solver moves it too; an arm without a closed form always takes the numeric one."""
         path = None if self.analytic is None else self._closed_form_along(targets, start)
-        if path is None and (self.analytic is None or self.analytic.redundant):
+        if path is None and (self.analytic is None or (numeric and self.analytic.redundant)):
             # Damped least squares, which may also move a 7-DOF arm's third joint.
             q, converged = solve_ik(self.kinematics, targets, np.repeat(start[None], len(targets), axis=0))
             path = q if converged.all() else None

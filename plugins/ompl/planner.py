@@ -638,9 +638,13 @@ class OmplMotionPlanner:
         self, arm: Arm, checks: _Checkers, start: FloatArray, offset: FloatArray, strict: bool = False
     ) -> tuple[FloatArray, bool] | None:
         """The straight move of :meth:`Arm.straight` keeping the clearance where it can (and
-        else none, with ``strict``), and whether it keeps it."""
+        else none, with ``strict``, which also takes a closed form's solutions alone: the
+        search for a grasp keeping the clearance tries many that cannot), and whether it
+        keeps it."""
         params = self.params
-        found = arm.straight_by(checks.allowed(strict), start, offset, params.straight_steps, params.resolution)
+        found = arm.straight_by(
+            checks.allowed(strict), start, offset, params.straight_steps, params.resolution, numeric=not strict
+        )
         return None if found is None else (found[0], found[1] == 0)
 
     def _checkers(self, checker: CollisionChecker, name: str, rest: Pose | None = None) -> _Checkers:
