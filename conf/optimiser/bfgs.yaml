@@ -1,6 +1,7 @@
 # The reverse mapping (Section 3): BFGS over the placed objects' positions, random restarts from
 # positive examples until Pr(S|G) >= target or the budget is spent; masks (Eqs. 7-8) for
 # geometric backtracking with a standard deviation of mask_scale x the moved object's size.
+# stop_probability: a BFGS run ends once Pr(S|G) reaches it (or it converges);
 # patience: restarts after the first valid solution below target; evaluations: objective
 # evaluations per request over all its restarts, after which it ends as no_geometry so that the
 # driver moves on to another plan (a count, so the same seed gives the same plan however busy the
@@ -9,6 +10,7 @@ name: bfgs
 params:
   restarts: 30
   target: 0.95
+  stop_probability: 0.99
   patience: 1
   max_iterations: 60
   evaluations: 600

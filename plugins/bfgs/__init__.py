@@ -32,6 +32,8 @@ def build(context: ComponentContext) -> BfgsOptimiser:
         )
     if not 0.0 < params.target <= 1.0 or params.mask_scale <= 0 or not 0.0 < params.mask_limit < 1.0:
         raise InputError("optimiser.params: target must lie in (0, 1], mask_scale > 0, mask_limit in (0, 1)")
+    if not params.target <= params.stop_probability <= 1.0:
+        raise InputError("optimiser.params: stop_probability must lie in [target, 1]")
     if not (params.gradient_tolerance > 0 and params.time_limit > 0):
         raise InputError("optimiser.params: gradient_tolerance and time_limit must be positive")
     return BfgsOptimiser(params)

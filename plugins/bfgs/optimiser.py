@@ -108,7 +108,8 @@ class BfgsOptimiser:
         from scipy.optimize import minimize
 
         own = Deadline.after(self.params.time_limit)
-        run = _Run(setup.objective, self.params.evaluations, -math.log(self.params.target), (own, request.deadline))
+        stop = -math.log(self.params.stop_probability)
+        run = _Run(setup.objective, self.params.evaluations, stop, (own, request.deadline))
         since_valid = 0
         for attempt in range(1, self.params.restarts + 1):
             if run.over or (best is not None and since_valid >= self.params.patience):
@@ -167,8 +168,8 @@ class _Run:
     """The objective as BFGS sees it, counting its evaluations against a request's budget.
 
     As BFGS's callback it ends a run (scipy keeps its last point) once the objective is at
-    most ``stop`` (``-log`` of the target: the masked ``Pr(S|G)`` reaches it with next to no
-    interpenetration), once the budget is spent, or once a deadline passes.
+    most ``stop`` (``-log`` of ``stop_probability``: the masked ``Pr(S|G)`` reaches it with next
+    to no interpenetration), once the budget is spent, or once a deadline passes.
     """
 
     def __init__(self, objective: Objective, evaluations: int, stop: float, deadlines: tuple[Deadline, ...]) -> None:

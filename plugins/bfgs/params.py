@@ -20,7 +20,8 @@ class BfgsParams:
     ``collision_margin`` is how deep (metres) contact may press in before
     FCL calls it a collision. ``gradient_tolerance`` ends a BFGS run once the
     gradient (in nats per centimetre) is that small, or once ``Pr(S|G)``
-    reaches ``target``. ``evaluations`` is a request's budget of objective
+    reaches ``stop_probability`` (at least ``target``: near the optimum the
+    last iterations gain next to nothing). ``evaluations`` is a request's budget of objective
     evaluations over all its restarts: when it is spent the request ends, as
     ``no_geometry`` unless a valid solution was found, so a plan whose geometry
     keeps failing gives way to the next plan quickly, after the same work
@@ -30,6 +31,7 @@ class BfgsParams:
 
     restarts: int = 30
     target: float = 0.95
+    stop_probability: float = 0.99
     patience: int = 3
     max_iterations: int = 200
     evaluations: int = 100_000
