@@ -81,10 +81,46 @@ def _mode_from_overrides(self: Hydra, config_name: str | None, overrides: list[s
     return None
 
 
+def _settings_in_swept_groups(arguments: list[str]) -> list[str]:
+    """The command line with every setting inside a swept config group turned
+    into a one-value sweep (``+scene=tray_a,tray_b scene.cups=4`` gets
+    ``scene.cups=choice(4)``). Before it expands the sweeps, Hydra composes the
+    config once with the overrides that are not sweeps, and without the swept
+    group such a setting has nowhere to go; as a sweep it is applied per job."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.core.override_parser.types import Override
+    from hydra.errors import HydraException
+
+    if not {"-m", "--multirun"} & set(arguments):
+        return arguments
+    parser = OverridesParser.create()
+    parsed: dict[str, Override] = {}
+    for argument in arguments:
+        if "=" in argument and not argument.startswith("-"):
+            try:
+                parsed[argument] = parser.parse_override(argument)
+            except HydraException:
+                continue  # Hydra reports it, naming the override
+    swept = {o.key_or_group for o in parsed.values() if o.is_sweep_override() and "." not in o.key_or_group}
+
+    def rewritten(argument: str) -> str:
+        override = parsed.get(argument)
+        if override is None or override.is_sweep_override() or override.is_delete():
+            return argument
+        group, inside, _ = override.key_or_group.partition(".")
+        if not inside or group not in swept:
+            return argument
+        key, _, value = argument.partition("=")
+        return f"{key}=choice({value})"
+
+    return [rewritten(argument) for argument in arguments]
+
+
 def main() -> None:
     """Console entry point."""
     if sys.argv[1:2] == ["--plugins"]:
         sys.exit(list_plugins())
+    sys.argv[1:] = _settings_in_swept_groups(sys.argv[1:])
     import hydra
     from hydra._internal.hydra import Hydra
 

@@ -7,6 +7,7 @@ import json
 import os
 import subprocess
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 
 import pytest
@@ -16,12 +17,14 @@ TESTS = Path(__file__).parent
 TAMPKIT = [sys.executable, "-c", "from tampkit.cli import main; main()"]
 
 
-def tampkit(*args: str, cwd: Path, fakes: bool = False, timeout: float = 120) -> subprocess.CompletedProcess[str]:
+def tampkit(
+    *args: str, cwd: Path, fakes: bool = False, timeout: float = 120, fake_overrides: Sequence[str] = FAKE_OVERRIDES
+) -> subprocess.CompletedProcess[str]:
     env = dict(os.environ)
     if fakes:
         env["TAMPKIT_PLUGIN_MODULES"] = "fake_plugin"
         env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(TESTS), env.get("PYTHONPATH")]))
-        args = (*args, *FAKE_OVERRIDES) if args[:1] == ("-m",) else (*FAKE_OVERRIDES, *args)
+        args = (*args, *fake_overrides) if args[:1] == ("-m",) else (*fake_overrides, *args)
     return subprocess.run([*TAMPKIT, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
 
 
@@ -127,6 +130,23 @@ def test_launchers_run_jobs_in_parallel_processes(tmp_path, launcher):
     rows = list(csv.DictReader((sweep / "summary.csv").open()))
     assert sorted(r["seed"] for r in rows) == ["1", "2"]
     assert {r["status"] for r in rows} == {"solved"}
+
+
+def test_a_setting_inside_a_swept_group_applies_to_every_job(tmp_path):
+    sweep = tmp_path / "sweep"
+    fixed = [o for o in FAKE_OVERRIDES if not o.startswith(("+scene=", "scene."))]
+    run = tampkit(
+        "-m",
+        "+scene=tray_a,tray_b",
+        "scene.cups=1",
+        f"hydra.sweep.dir={sweep}",
+        cwd=tmp_path,
+        fakes=True,
+        fake_overrides=fixed,
+    )
+    assert run.returncode == 0, run.stderr
+    rows = list(csv.DictReader((sweep / "table3.csv").open()))
+    assert sorted((r["tray"], r["cups"]) for r in rows) == [("A", "1"), ("B", "1")]
 
 
 def test_hydra_mode_on_the_command_line_starts_a_sweep_without_dash_m(tmp_path):
