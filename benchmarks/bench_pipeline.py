@@ -5,7 +5,9 @@ Fast Downward, BFGS geometry, OMPL motion, SAPIEN simulation) in this process,
 as ``tampkit +robot=ROBOT +scene=tray_X scene.cups=N`` would, and prints our
 total time (the run's ``times.total``: interpreter start-up, config
 composition and component set-up excluded) beside the paper's Table 3 time and
-the ratio, and the time with composition and set-up included. It then times
+the ratio, the ratio for planning alone (our total less the SAPIEN physics
+check, which the paper's system did not have: its total is symbolic planning,
+geometry and path planning), and the time with composition and set-up included. It then times
 whole ``tampkit`` processes for tray A with one cup
 (the figure to set beside PDDLStream's 1.0 to 1.4 s for its one-object Kuka
 kitchen problem on this kind of machine). The last line is JSON.
@@ -41,6 +43,7 @@ def scenario(robot: str, tray: str, cups: int, seed: int) -> dict[str, object]:
     document = result.to_dict()
     paper = min(total for _, _, total in PAPER_TABLE3[(tray.upper(), cups)])
     total = result.times.total
+    planning = total - result.times.simulation
     return {
         "tray": tray.upper(),
         "cups": cups,
@@ -52,7 +55,9 @@ def scenario(robot: str, tray: str, cups: int, seed: int) -> dict[str, object]:
         "with_setup_s": round(with_setup, 3),
         "paper_total_s": paper,
         "speedup": round(paper / total, 1),
+        "planning_speedup": round(paper / planning, 1),
         "meets_target": result.status.value == "solved" and paper / total >= TARGET_SPEEDUP,
+        "planning_meets_target": result.status.value == "solved" and paper / planning >= TARGET_SPEEDUP,
     }
 
 
@@ -98,7 +103,8 @@ def main() -> None:
             print(
                 f"tray {row['tray']} {cups} cups: {row['status']:8} {row['outcome']:10} "
                 f"bt {row['geometric_backtracks']}/{row['symbolic_backtracks']} "
-                f"{row['times']['total']:7.2f} s (paper {row['paper_total_s']:7.2f} s, x{row['speedup']}; "
+                f"{row['times']['total']:7.2f} s (paper {row['paper_total_s']:7.2f} s, x{row['speedup']}, "
+                f"planning alone x{row['planning_speedup']}; "
                 f"{row['with_setup_s']:.2f} s with config and set-up)",
                 flush=True,
             )
@@ -110,6 +116,7 @@ def main() -> None:
         "scenarios": rows,
         "solved": sum(r["status"] == "solved" for r in rows),
         "meeting_30x": sum(bool(r["meets_target"]) for r in rows),
+        "planning_meeting_30x": sum(bool(r["planning_meets_target"]) for r in rows),
         "whole_process_tray_a_1_cup_s": round(statistics.median(processes), 3) if processes else None,
         "pddlstream_reference_process_s": [1.0, 1.4],
     }

@@ -146,13 +146,22 @@ def _tray_jobs(rows: Sequence[dict[str, Any]]) -> list[tuple[dict[str, Any], tup
     return [(row, key) for row in ordered if (key := _tray(row)) is not None]
 
 
+def _ratio(paper: float | None, ours: object) -> float | str:
+    return round(paper / ours, 1) if paper and isinstance(ours, float) and ours > 0 else ""
+
+
 def table3_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Table 3: per job on a tray scene, ours beside the paper's."""
+    """Table 3: per job on a tray scene, ours beside the paper's. ``speedup`` is
+    the paper's time over our whole run's; ``planning_s`` and
+    ``planning_speedup`` leave out our physics check (the simulation stage),
+    which the paper's system did not have: its total is symbolic planning,
+    geometry and path planning (its Table 4)."""
     table = []
     for row, key in _tray_jobs(rows):
         paper = PAPER_TABLE3.get(key, ())
         paper_total = min((t for _, _, t in paper), default=None)
         total = row["total_s"]
+        planning = round(total - row["simulation_s"], 3) if isinstance(total, float) else ""
         table.append(
             {
                 "robot": row["robot"],
@@ -165,7 +174,9 @@ def table3_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
                 "outcome": row["outcome"],
                 "paper_backtracks": " / ".join(f"{g},{s}" for g, s, _ in paper),
                 "paper_total_s": " / ".join(f"{t:.2f}" for _, _, t in paper),
-                "speedup": round(paper_total / total, 1) if paper_total and isinstance(total, float) and total else "",
+                "speedup": _ratio(paper_total, total),
+                "planning_s": planning,
+                "planning_speedup": _ratio(paper_total, planning),
             }
         )
     return table

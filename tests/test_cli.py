@@ -112,6 +112,9 @@ def test_multirun_summarises_every_job_even_when_some_crash(tmp_path):
     assert len(table4) == 4 and {"symbolic", "geometry", "motion", "simulation", "total"} <= set(table4[0])
     # the four jobs share robot, tray, cups and seed: each keeps its own times
     assert sorted(r["total"] for r in table4) == sorted(r["total_s"] for r in table3)
+    # planning leaves out the physics check, which the paper's times did not include
+    with_simulation = {r["total"]: float(r["total"]) - float(r["simulation"]) for r in table4}
+    assert all(float(r["planning_s"]) == pytest.approx(with_simulation[r["total_s"]], abs=2e-3) for r in table3)
 
 
 @pytest.mark.slow
