@@ -14,5 +14,5 @@ objects:
     pose: {position: [0.050, -0.070, 0.74]}
   post:
     type: obstacle
-    size: [0.040, 0.100, 0.040]
+    size: [0.060, 0.100, 0.040]
     pose: {position: [0.050, 0.100, 0.74]}
