@@ -87,12 +87,12 @@ def _settings_in_swept_groups(arguments: list[str]) -> list[str]:
     ``scene.cups=choice(4)``). Before it expands the sweeps, Hydra composes the
     config once with the overrides that are not sweeps, and without the swept
     group such a setting has nowhere to go; as a sweep it is applied per job."""
+    if not {"-m", "--multirun"} & set(arguments):
+        return arguments
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from hydra.core.override_parser.types import Override
     from hydra.errors import HydraException
 
-    if not {"-m", "--multirun"} & set(arguments):
-        return arguments
     parser = OverridesParser.create()
     parsed: dict[str, Override] = {}
     for argument in arguments:
