@@ -12,8 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 from tampkit_plugins.ompl import robot_model
-from tampkit_plugins.ompl.robot_model import CACHE_VARIABLE, RobotModel, cache_dir, load_robot_model
+from tampkit_plugins.ompl.robot_model import RobotModel, load_robot_model
 
+from tampkit.disk_cache import CACHE_VARIABLE, cache_dir
 from tampkit.resources import robots_dir
 
 KUKA = robots_dir() / "kuka_kr5" / "kr5_sixx_r850.urdf"

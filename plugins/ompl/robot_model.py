@@ -2,7 +2,7 @@
 
 Everything the planner needs from the URDF is copied into plain numpy arrays
 here, so that forward kinematics never touches yourdfpy again. The parsed
-model is also kept on disk (see :func:`cache_dir`), keyed by the contents of
+model is also kept on disk (see :mod:`tampkit.disk_cache`), keyed by the contents of
 the URDF and of every mesh it names, so that later processes skip importing
 yourdfpy and trimesh (about a second) and reading the meshes.
 """
@@ -10,10 +10,6 @@ yourdfpy and trimesh (about a second) and reading the meshes.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
-import os
-import pickle
-import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +17,8 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
+from tampkit import disk_cache
+from tampkit.disk_cache import CACHE_VARIABLE as CACHE_VARIABLE  # conftest.py takes it from here
 from tampkit.errors import InputError
 from tampkit.robot import RobotSpec
 
@@ -154,24 +152,13 @@ def _check_meshes(robot: object, urdf: Path) -> None:
                     raise InputError(f"{error} (link {link.name!r})") from None
 
 
-CACHE_VARIABLE = "TAMPKIT_CACHE_DIR"
-"""The environment variable that moves the on-disk cache of parsed robot models."""
-
 _CACHE_FORMAT = 1
 """Part of every cache key: raise it when the pickled layout changes in a way the
 source digest of this module cannot see (a dependency's array type, say)."""
 
+_CACHE_KIND = "robot-models"
+
 _MODELS: dict[tuple[str, int, int], RobotModel] = {}
-
-
-def cache_dir() -> Path:
-    """Where parsed robot models are kept between processes: ``$TAMPKIT_CACHE_DIR``,
-    else ``$XDG_CACHE_HOME/tampkit``, else ``~/.cache/tampkit``."""
-    given = os.environ.get(CACHE_VARIABLE)
-    if given:
-        return Path(given).expanduser()
-    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
-    return Path(base) / "tampkit"
 
 
 def load_robot_model(urdf: Path) -> RobotModel:
@@ -192,61 +179,33 @@ def _content_key(urdf: Path) -> str | None:
     """A digest of everything the parsed model depends on: this module's source, the
     URDF and each mesh it names (path and bytes). ``None`` when the URDF is not XML or
     names a mesh that is not there: the parser then reports what is wrong."""
-    text = urdf.read_bytes()
     try:
-        root = ET.fromstring(text)
+        root = ET.parse(urdf).getroot()
     except ET.ParseError:
         return None
-    digest = hashlib.sha256(f"{_CACHE_FORMAT}\0".encode())
-    digest.update(Path(__file__).read_bytes())
-    digest.update(text)
+    meshes = []
     for mesh in root.iter("mesh"):
         filename = mesh.get("filename")
         if filename is None:
             return None
         try:
-            path = _mesh_path(filename, urdf)
+            meshes.append(_mesh_path(filename, urdf))
         except InputError:
             return None
-        digest.update(f"\0{path.resolve()}\0".encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()
+    return disk_cache.content_key(f"{_CACHE_KIND} {_CACHE_FORMAT}", [Path(__file__), urdf, *meshes])
 
 
 def _cached_robot_model(urdf: Path) -> RobotModel:
-    """The model from the disk cache, else parsed and written there; an entry that
-    cannot be read back whole is parsed again and replaced, and a cache that
-    cannot be written only costs the next process the parse."""
+    """The model from the disk cache, else parsed and written there."""
     key = _content_key(urdf)
     if key is None:
         return _read_robot_model(urdf)
-    entry = cache_dir() / "robot-models" / f"{key}.pickle"
-    try:
-        with entry.open("rb") as handle:
-            stored_key, model = pickle.load(handle)
-        if stored_key == key and isinstance(model, RobotModel):
-            return dataclasses.replace(model, urdf=urdf)
-    except Exception:  # a missing, truncated or foreign entry: any of a dozen error types
-        pass
+    model = disk_cache.read(_CACHE_KIND, key, RobotModel)
+    if model is not None:
+        return dataclasses.replace(model, urdf=urdf)
     model = _read_robot_model(urdf)
-    _write_atomically(entry, pickle.dumps((key, model), protocol=pickle.HIGHEST_PROTOCOL))
+    disk_cache.write(_CACHE_KIND, key, model)
     return model
-
-
-def _write_atomically(path: Path, data: bytes) -> None:
-    """Write ``path`` whole or not at all (readers in other processes never see
-    half a file); an unwritable place is left as it is."""
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    except OSError:
-        return
-    try:
-        with os.fdopen(handle, "wb") as stream:
-            stream.write(data)
-        os.replace(temporary, path)
-    except OSError:
-        Path(temporary).unlink(missing_ok=True)
 
 
 def _read_robot_model(urdf: Path) -> RobotModel:

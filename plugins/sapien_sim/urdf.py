@@ -3,7 +3,9 @@
 SAPIEN's loader needs a render device for ``<visual>`` elements, so they are
 stripped first; mesh paths are made absolute so the stripped copy can live
 in a temporary directory. A URDF is parsed once per process (per file
-version); every simulation builds a fresh articulation from the parsed
+version), and SAPIEN's parse is kept on disk (see :mod:`tampkit.disk_cache`)
+so that later processes rebuild it without importing SAPIEN's URDF loader;
+every simulation builds a fresh articulation from the parsed
 model, with the joints its plan does not move welded. PhysX spends its
 articulation work per link, so every link held by a fixed (or welded) joint
 is merged into the nearest ancestor that moves: its shapes join that link's,
@@ -22,11 +24,14 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 import sapien
 import sapien.physx as physx
-from sapien.wrapper.articulation_builder import ArticulationBuilder, JointRecord, LinkBuilder
+from sapien.wrapper.actor_builder import CollisionShapeRecord
+from sapien.wrapper.articulation_builder import ArticulationBuilder, JointRecord, LinkBuilder, MimicJointRecord
 from tampkit_plugins.sapien_sim.inertia import Inertial
 
+from tampkit import disk_cache
 from tampkit.errors import InputError
 
 _REVOLUTE = ("revolute", "revolute_unwrapped", "continuous")
@@ -218,19 +223,198 @@ def robot_model(path: Path) -> RobotModel:
     return _parse_model(path.resolve(), stat.st_mtime_ns, stat.st_size)
 
 
+_CACHE_KIND = "sapien-models"
+
+_CACHE_FORMAT = 1
+"""Part of every cache key: raise it when :class:`_BuilderDescription` changes in a
+way the source digest of this module cannot see."""
+
+_PlainPose = tuple[tuple[float, ...], tuple[float, ...]]
+
+
+def _plain(pose: sapien.Pose) -> _PlainPose:
+    return tuple(float(x) for x in pose.p), tuple(float(x) for x in pose.q)
+
+
+def _pose(plain: _PlainPose) -> sapien.Pose:
+    return sapien.Pose(p=list(plain[0]), q=list(plain[1]))
+
+
+@dataclass(frozen=True)
+class _ShapeDescription:
+    """A collision record as SAPIEN's URDF loader set it: ``scale`` holds a box's half
+    sizes or a mesh's scale, ``length`` a capsule's or cylinder's half length, and
+    ``material`` is ``None`` for SAPIEN's default material."""
+
+    type: str
+    pose: _PlainPose
+    scale: tuple[float, ...]
+    radius: float
+    length: float
+    filename: str
+    material: tuple[float, float, float] | None
+    density: float
+    patch_radius: float
+    min_patch_radius: float
+    is_trigger: bool
+    decomposition: str
+    decomposition_params: Mapping[str, object] | None
+
+    @staticmethod
+    def of(record: CollisionShapeRecord) -> _ShapeDescription:
+        """The description of ``record``."""
+        material = record.material
+        return _ShapeDescription(
+            record.type,
+            _plain(record.pose),
+            tuple(float(x) for x in record.scale),
+            record.radius,
+            record.length,
+            record.filename,
+            None
+            if material is physx.get_default_material()
+            else (material.static_friction, material.dynamic_friction, material.restitution),
+            record.density,
+            record.patch_radius,
+            record.min_patch_radius,
+            record.is_trigger,
+            record.decomposition,
+            record.decomposition_params,
+        )
+
+    def add_to(self, link: LinkBuilder) -> None:
+        """Add this shape to ``link`` as the loader did."""
+        common = {
+            "pose": _pose(self.pose),
+            "material": None if self.material is None else physx.PhysxMaterial(*self.material),
+            "density": self.density,
+            "patch_radius": self.patch_radius,
+            "min_patch_radius": self.min_patch_radius,
+            "is_trigger": self.is_trigger,
+        }
+        if self.type == "box":
+            link.add_box_collision(half_size=np.array(self.scale), **common)
+        elif self.type == "sphere":
+            link.add_sphere_collision(radius=self.radius, **common)
+        elif self.type == "capsule":
+            link.add_capsule_collision(radius=self.radius, half_length=self.length, **common)
+        elif self.type == "cylinder":
+            link.add_cylinder_collision(radius=self.radius, half_length=self.length, **common)
+        elif self.type == "convex_mesh":
+            link.add_convex_collision_from_file(self.filename, scale=np.array(self.scale), **common)
+        elif self.type == "multiple_convex_meshes":
+            link.add_multiple_convex_collisions_from_file(
+                self.filename,
+                scale=np.array(self.scale),
+                decomposition=self.decomposition,
+                decomposition_params=self.decomposition_params,
+                **common,
+            )
+        else:
+            raise ValueError(f"SAPIEN's URDF loader makes no {self.type!r} collision shape")
+
+
+@dataclass(frozen=True)
+class _LinkDescription:
+    """A link builder as SAPIEN's URDF loader set it: its joint record, mass
+    properties (``None`` for PhysX to compute), collision groups and shapes."""
+
+    name: str
+    parent: int | None
+    joint_name: str
+    joint_type: str
+    limits: tuple[tuple[float, float], ...]
+    pose_in_parent: _PlainPose
+    pose_in_child: _PlainPose
+    friction: float
+    damping: float
+    inertial: tuple[float, _PlainPose, tuple[float, ...]] | None
+    collision_groups: tuple[int, ...]
+    shapes: tuple[_ShapeDescription, ...]
+
+    @staticmethod
+    def of(link: LinkBuilder) -> _LinkDescription:
+        """The description of ``link``."""
+        joint = link.joint_record
+        return _LinkDescription(
+            link.name,
+            None if link.parent is None else link.parent.index,
+            joint.name,
+            joint.joint_type,
+            tuple((lower, upper) for lower, upper in joint.limits),
+            _plain(joint.pose_in_parent),
+            _plain(joint.pose_in_child),
+            joint.friction,
+            joint.damping,
+            None
+            if link._auto_inertial
+            else (link._mass, _plain(link._cmass_local_pose), tuple(float(x) for x in link._inertia)),
+            tuple(link.collision_groups),
+            tuple(_ShapeDescription.of(record) for record in link.collision_records),
+        )
+
+    def add_to(self, builder: ArticulationBuilder) -> None:
+        """Add this link to ``builder``, after its parent."""
+        link = builder.create_link_builder(None if self.parent is None else builder.link_builders[self.parent])
+        link.set_name(self.name)
+        link.set_joint_name(self.joint_name)
+        if self.inertial is not None:
+            mass, pose, inertia = self.inertial
+            link.set_mass_and_inertia(mass, _pose(pose), np.array(inertia))
+        for shape in self.shapes:
+            shape.add_to(link)
+        link.set_joint_properties(
+            self.joint_type,
+            [list(pair) for pair in self.limits],
+            _pose(self.pose_in_parent),
+            _pose(self.pose_in_child),
+            self.friction,
+            self.damping,
+        )
+        link.collision_groups = list(self.collision_groups)
+
+
+@dataclass(frozen=True)
+class _BuilderDescription:
+    """The articulation builder SAPIEN's URDF loader made, in plain picklable
+    values, so that a later process can rebuild it without that loader (whose URDF
+    parser imports trimesh, networkx and lxml: about half a second)."""
+
+    links: tuple[_LinkDescription, ...]
+    mimics: tuple[tuple[str, str, float, float], ...]
+
+    @staticmethod
+    def of(builder: ArticulationBuilder) -> _BuilderDescription:
+        """The description of ``builder``."""
+        return _BuilderDescription(
+            tuple(_LinkDescription.of(link) for link in builder.link_builders),
+            tuple((m.joint, m.mimic, m.multiplier, m.offset) for m in builder.mimic_joint_records),
+        )
+
+    def rebuild(self) -> ArticulationBuilder:
+        """An articulation builder equal to the described one, without a scene."""
+        builder = ArticulationBuilder()
+        builder.scene = None
+        for link in self.links:
+            link.add_to(builder)
+        builder.mimic_joint_records = [MimicJointRecord(*m) for m in self.mimics]
+        return builder
+
+
 @functools.lru_cache(maxsize=8)
 def _parse_model(path: Path, mtime_ns: int, size: int) -> RobotModel:
     del mtime_ns, size  # only the cache key
-    with tempfile.TemporaryDirectory(prefix="tampkit-urdf-") as folder:
-        stripped = Path(folder) / path.name
-        stripped.write_text(stripped_urdf(path))
-        loader = sapien.Scene([physx.PhysxCpuSystem()]).create_urdf_loader()
-        loader.fix_root_link = True
-        try:
-            builder = loader.load_file_as_articulation_builder(str(stripped))
-        except Exception as error:
-            raise InputError(f"robot URDF {path}: SAPIEN could not build an articulation from it: {error}") from error
-    builder.scene = None
+    text = stripped_urdf(path)
+    meshes = [Path(mesh.get("filename", "")) for mesh in ET.fromstring(text).iter("mesh")]
+    key = disk_cache.content_key(
+        f"{_CACHE_KIND} {_CACHE_FORMAT} sapien {sapien.__version__}", [Path(__file__), path, *meshes]
+    )
+    description = disk_cache.read(_CACHE_KIND, key, _BuilderDescription)
+    if description is None:
+        builder = _load_builder(path, text)
+        disk_cache.write(_CACHE_KIND, key, _BuilderDescription.of(builder))
+    else:
+        builder = description.rebuild()
     records = {link.name: link.joint_record for link in builder.link_builders}
     limits = {
         r.name: (float(r.limits[0][0]), float(r.limits[0][1])) for r in records.values() if r.joint_type != "fixed"
@@ -240,3 +424,19 @@ def _parse_model(path: Path, mtime_ns: int, size: int) -> RobotModel:
         if link.joint_record.joint_type == "fixed" and link.parent.name in mounted:
             mounted.add(link.name)
     return RobotModel(path, limits, frozenset(records), mimic_joints(path), frozenset(mounted), builder)
+
+
+def _load_builder(path: Path, stripped: str) -> ArticulationBuilder:
+    """The articulation builder SAPIEN's URDF loader makes of ``stripped``, the
+    stripped text of the URDF at ``path``, without a scene."""
+    with tempfile.TemporaryDirectory(prefix="tampkit-urdf-") as folder:
+        copy_path = Path(folder) / path.name
+        copy_path.write_text(stripped)
+        loader = sapien.Scene([physx.PhysxCpuSystem()]).create_urdf_loader()
+        loader.fix_root_link = True
+        try:
+            builder = loader.load_file_as_articulation_builder(str(copy_path))
+        except Exception as error:
+            raise InputError(f"robot URDF {path}: SAPIEN could not build an articulation from it: {error}") from error
+    builder.scene = None
+    return builder
