@@ -8,7 +8,8 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from tampkit_plugins.ompl.robot_model import CACHE_VARIABLE
+
+from tampkit.disk_cache import CACHE_VARIABLE
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -18,7 +18,6 @@ import numpy as np
 import numpy.typing as npt
 
 from tampkit import disk_cache
-from tampkit.disk_cache import CACHE_VARIABLE as CACHE_VARIABLE  # conftest.py takes it from here
 from tampkit.errors import InputError
 from tampkit.robot import RobotSpec
 
