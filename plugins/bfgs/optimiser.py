@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 import numpy.typing as npt
+from scipy.optimize import minimize
 from tampkit_plugins.bfgs.contact import ContactPairs, collisions
 from tampkit_plugins.bfgs.objective import Evaluation, LiteralGroup, Objective, constant_features
 from tampkit_plugins.bfgs.params import BfgsParams
@@ -105,8 +106,6 @@ class BfgsOptimiser:
         best: _Candidate | None = None
         best_any: _Candidate | None = None
         restarts = 0
-        from scipy.optimize import minimize
-
         own = Deadline.after(self.params.time_limit)
         stop = -math.log(self.params.stop_probability)
         run = _Run(setup.objective, self.params.evaluations, stop, (own, request.deadline))
