@@ -27,7 +27,7 @@ import time
 from pathlib import Path
 
 from tampkit import testing
-from tampkit.sweep import PAPER_TABLE3, outcome
+from tampkit.sweep import outcome, paper_time
 
 TARGET_SPEEDUP = 30.0
 
@@ -41,7 +41,8 @@ def scenario(robot: str, tray: str, cups: int, seed: int) -> dict[str, object]:
     )
     with_setup = time.perf_counter() - started
     document = result.to_dict()
-    paper = min(total for _, _, total in PAPER_TABLE3[(tray.upper(), cups)])
+    paper = paper_time((tray.upper(), cups), outcome(document))
+    assert paper is not None, f"the paper reports no time for tray {tray.upper()} with {cups} cups"
     total = result.times.total
     planning = total - result.times.simulation
     return {

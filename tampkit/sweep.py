@@ -71,6 +71,22 @@ PAPER_TABLE3: dict[tuple[str, int], tuple[tuple[int, int, float], ...]] = {
     ("F", 3): ((1, 0, 59.13),),
     ("F", 4): ((6, 4, 528.60), (1, 0, 110.85), (1, 1, 270.08)),
 }
+PAPER_TABLE3_OUTCOMES: dict[tuple[str, int], tuple[str, ...]] = {
+    ("D", 4): ("nested",),
+    ("F", 4): ("failed", "individual", "nested"),
+}
+"""The outcome of each reported run where it is not ``individual`` (the caption
+of the paper's Table 3: F_1 found no plan, F_2 placed the cups individually, F_3 nested one)."""
+
+
+def paper_time(key: tuple[str, int], our_outcome: str) -> float | None:
+    """The paper's time to set beside one of our runs on (tray, cups) ``key``: that of
+    its run with the same outcome, else its fastest run; ``None`` where it has none."""
+    runs = PAPER_TABLE3.get(key, ())
+    outcomes = PAPER_TABLE3_OUTCOMES.get(key, ("individual",) * len(runs))
+    same = [total for (_, _, total), theirs in zip(runs, outcomes, strict=True) if theirs == our_outcome]
+    return min(same or [total for _, _, total in runs], default=None)
+
 
 # Table 4 of the paper: (tray, cups) -> seconds for symbolic planning, geometry generation, path planning, total.
 PAPER_TABLE4: dict[tuple[str, int], tuple[float, float, float, float]] = {
@@ -152,14 +168,14 @@ def _ratio(paper: float | None, ours: object) -> float | str:
 
 def table3_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     """Table 3: per job on a tray scene, ours beside the paper's. ``speedup`` is
-    the paper's time over our whole run's; ``planning_s`` and
+    the paper's time (:func:`paper_time`) over our whole run's; ``planning_s`` and
     ``planning_speedup`` leave out our physics check (the simulation stage),
     which the paper's system did not have: its total is symbolic planning,
     geometry and path planning (its Table 4)."""
     table = []
     for row, key in _tray_jobs(rows):
         paper = PAPER_TABLE3.get(key, ())
-        paper_total = min((t for _, _, t in paper), default=None)
+        paper_total = paper_time(key, row["outcome"])
         total = row["total_s"]
         planning = round(total - row["simulation_s"], 3) if isinstance(total, float) else ""
         table.append(
