@@ -44,48 +44,43 @@ SUMMARY_COLUMNS = (
     "reason",
 )
 
-# Table 3 of the paper: (tray, cups) -> (geometric backtracks, symbolic backtracks, total s) per reported run.
-PAPER_TABLE3: dict[tuple[str, int], tuple[tuple[int, int, float], ...]] = {
-    ("A", 1): ((0, 0, 6.01),),
-    ("A", 2): ((0, 0, 16.33),),
-    ("A", 3): ((0, 0, 27.51),),
-    ("A", 4): ((0, 0, 46.03),),
-    ("B", 1): ((1, 0, 11.17),),
-    ("B", 2): ((0, 0, 15.27),),
-    ("B", 3): ((0, 0, 28.46),),
-    ("B", 4): ((0, 0, 49.84),),
-    ("C", 1): ((0, 0, 5.95),),
-    ("C", 2): ((1, 0, 30.67),),
-    ("C", 3): ((1, 0, 55.29),),
-    ("C", 4): ((1, 0, 91.41),),
-    ("D", 1): ((0, 0, 5.87),),
-    ("D", 2): ((2, 0, 54.39),),
-    ("D", 3): ((1, 0, 70.35),),
-    ("D", 4): ((6, 1, 246.26),),
-    ("E", 1): ((0, 0, 6.27),),
-    ("E", 2): ((1, 0, 36.35),),
-    ("E", 3): ((1, 0, 61.47),),
-    ("E", 4): ((1, 0, 124.73),),
-    ("F", 1): ((0, 0, 6.40),),
-    ("F", 2): ((2, 0, 44.37),),
-    ("F", 3): ((1, 0, 59.13),),
-    ("F", 4): ((6, 4, 528.60), (1, 0, 110.85), (1, 1, 270.08)),
+# Table 3 of the paper: (tray, cups) -> (geometric backtracks, symbolic backtracks, total s, outcome) per
+# reported run; its caption gives the outcomes (tray F, four cups: F_1 found no plan, F_2 placed the cups
+# individually, F_3 nested one).
+PAPER_TABLE3: dict[tuple[str, int], tuple[tuple[int, int, float, str], ...]] = {
+    ("A", 1): ((0, 0, 6.01, "individual"),),
+    ("A", 2): ((0, 0, 16.33, "individual"),),
+    ("A", 3): ((0, 0, 27.51, "individual"),),
+    ("A", 4): ((0, 0, 46.03, "individual"),),
+    ("B", 1): ((1, 0, 11.17, "individual"),),
+    ("B", 2): ((0, 0, 15.27, "individual"),),
+    ("B", 3): ((0, 0, 28.46, "individual"),),
+    ("B", 4): ((0, 0, 49.84, "individual"),),
+    ("C", 1): ((0, 0, 5.95, "individual"),),
+    ("C", 2): ((1, 0, 30.67, "individual"),),
+    ("C", 3): ((1, 0, 55.29, "individual"),),
+    ("C", 4): ((1, 0, 91.41, "individual"),),
+    ("D", 1): ((0, 0, 5.87, "individual"),),
+    ("D", 2): ((2, 0, 54.39, "individual"),),
+    ("D", 3): ((1, 0, 70.35, "individual"),),
+    ("D", 4): ((6, 1, 246.26, "nested"),),
+    ("E", 1): ((0, 0, 6.27, "individual"),),
+    ("E", 2): ((1, 0, 36.35, "individual"),),
+    ("E", 3): ((1, 0, 61.47, "individual"),),
+    ("E", 4): ((1, 0, 124.73, "individual"),),
+    ("F", 1): ((0, 0, 6.40, "individual"),),
+    ("F", 2): ((2, 0, 44.37, "individual"),),
+    ("F", 3): ((1, 0, 59.13, "individual"),),
+    ("F", 4): ((6, 4, 528.60, "failed"), (1, 0, 110.85, "individual"), (1, 1, 270.08, "nested")),
 }
-PAPER_TABLE3_OUTCOMES: dict[tuple[str, int], tuple[str, ...]] = {
-    ("D", 4): ("nested",),
-    ("F", 4): ("failed", "individual", "nested"),
-}
-"""The outcome of each reported run where it is not ``individual`` (the caption
-of the paper's Table 3: F_1 found no plan, F_2 placed the cups individually, F_3 nested one)."""
 
 
 def paper_time(key: tuple[str, int], our_outcome: str) -> float | None:
     """The paper's time to set beside one of our runs on (tray, cups) ``key``: that of
     its run with the same outcome, else its fastest run; ``None`` where it has none."""
     runs = PAPER_TABLE3.get(key, ())
-    outcomes = PAPER_TABLE3_OUTCOMES.get(key, ("individual",) * len(runs))
-    same = [total for (_, _, total), theirs in zip(runs, outcomes, strict=True) if theirs == our_outcome]
-    return min(same or [total for _, _, total in runs], default=None)
+    same = [total for _, _, total, theirs in runs if theirs == our_outcome]
+    return min(same or [total for _, _, total, _ in runs], default=None)
 
 
 # Table 4 of the paper: (tray, cups) -> seconds for symbolic planning, geometry generation, path planning, total.
@@ -188,8 +183,8 @@ def table3_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
                 "symbolic_backtracks": row["symbolic_backtracks"],
                 "total_s": total,
                 "outcome": row["outcome"],
-                "paper_backtracks": " / ".join(f"{g},{s}" for g, s, _ in paper),
-                "paper_total_s": " / ".join(f"{t:.2f}" for _, _, t in paper),
+                "paper_backtracks": " / ".join(f"{g},{s}" for g, s, _, _ in paper),
+                "paper_total_s": " / ".join(f"{t:.2f}" for _, _, t, _ in paper),
                 "speedup": _ratio(paper_total, total),
                 "planning_s": planning,
                 "planning_speedup": _ratio(paper_total, planning),
