@@ -68,10 +68,15 @@ def list_plugins() -> int:
 
 
 def _mode_from_overrides(self: Hydra, config_name: str | None, overrides: list[str]) -> RunMode | None:
-    """``hydra.mode`` as the command line sets it, else ``None`` (Hydra then
-    takes ``-m`` to mean MULTIRUN). Hydra's own ``get_mode`` composes the
-    whole config just to read this key, which tampkit's configs never set:
-    a second composition of every run, a quarter of a second."""
+    """Hydra's ``get_mode`` for tampkit: :func:`_mode_on_command_line` (Hydra then
+    takes ``-m`` to mean MULTIRUN). Hydra's own composes the whole config just
+    to read ``hydra.mode``, which tampkit's configs never set: a second
+    composition of every run, a quarter of a second."""
+    return _mode_on_command_line(overrides)
+
+
+def _mode_on_command_line(overrides: list[str]) -> RunMode | None:
+    """``hydra.mode`` as the command line sets it, else ``None``."""
     from hydra.types import RunMode
 
     for override in reversed(overrides):
@@ -87,7 +92,9 @@ def _settings_in_swept_groups(arguments: list[str]) -> list[str]:
     ``scene.cups=choice(4)``). Before it expands the sweeps, Hydra composes the
     config once with the overrides that are not sweeps, and without the swept
     group such a setting has nowhere to go; as a sweep it is applied per job."""
-    if not {"-m", "--multirun"} & set(arguments):
+    from hydra.types import RunMode
+
+    if not {"-m", "--multirun"} & set(arguments) and _mode_on_command_line(arguments) is not RunMode.MULTIRUN:
         return arguments
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from hydra.core.override_parser.types import Override

@@ -135,11 +135,12 @@ def test_launchers_run_jobs_in_parallel_processes(tmp_path, launcher):
     assert {r["status"] for r in rows} == {"solved"}
 
 
-def test_a_setting_inside_a_swept_group_applies_to_every_job(tmp_path):
+@pytest.mark.parametrize("multirun", ["-m", "hydra.mode=MULTIRUN"])
+def test_a_setting_inside_a_swept_group_applies_to_every_job(tmp_path, multirun):
     sweep = tmp_path / "sweep"
     fixed = [o for o in FAKE_OVERRIDES if not o.startswith(("+scene=", "scene."))]
     run = tampkit(
-        "-m",
+        multirun,
         "+scene=tray_a,tray_b",
         "scene.cups=1",
         f"hydra.sweep.dir={sweep}",
