@@ -16,9 +16,14 @@ from tampkit.plugins import PluginHost, PluginLoadError
 from tampkit.results import ExitCode, RunResult
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from hydra._internal.hydra import Hydra
+    from hydra.core.override_parser.types import Override
     from hydra.types import RunMode
     from omegaconf import DictConfig
+
+    ApplyOverrides = Callable[[list[Override], DictConfig], None]
 
 _exit_codes: list[ExitCode] = []
 
@@ -86,6 +91,30 @@ def _mode_on_command_line(overrides: list[str]) -> RunMode | None:
     return None
 
 
+def _refusing_settings_in_unchosen_groups(apply: ApplyOverrides) -> ApplyOverrides:
+    """Hydra's ``_apply_overrides_to_config`` (``apply``), first refusing a
+    setting inside a config group with no option selected (``scene.cups=1``
+    without ``+scene=NAME``): the schema leaves such a group ``None``, on which
+    OmegaConf fails with an assertion that Hydra prints as a traceback. It reads
+    the composed config, so a group that a primary config (``--config-name``)
+    selects in its defaults list counts as selected."""
+    from hydra.errors import ConfigCompositionException
+
+    def apply_each(overrides: list[Override], cfg: DictConfig) -> None:
+        for override in overrides:
+            group, inside, _ = override.key_or_group.partition(".")
+            if inside and not override.is_delete() and group in cfg and cfg[group] is None:
+                from tampkit.runner import choices
+
+                raise ConfigCompositionException(
+                    f"{override.input_line} sets a key of the {group}, but no {group} is selected:"
+                    f" add +{group}=NAME (available: {', '.join(choices(group))})"
+                )
+            apply([override], cfg)
+
+    return apply_each
+
+
 def _settings_in_swept_groups(arguments: list[str]) -> list[str]:
     """The command line with every setting inside a swept config group turned
     into a one-value sweep (``+scene=tray_a,tray_b scene.cups=4`` gets
@@ -97,7 +126,6 @@ def _settings_in_swept_groups(arguments: list[str]) -> list[str]:
     if not {"-m", "--multirun"} & set(arguments) and _mode_on_command_line(arguments) is not RunMode.MULTIRUN:
         return arguments
     from hydra.core.override_parser.overrides_parser import OverridesParser
-    from hydra.core.override_parser.types import Override
     from hydra.errors import HydraException
 
     parser = OverridesParser.create()
@@ -129,12 +157,16 @@ def main() -> None:
         sys.exit(list_plugins())
     sys.argv[1:] = _settings_in_swept_groups(sys.argv[1:])
     import hydra
+    from hydra._internal.config_loader_impl import ConfigLoaderImpl
     from hydra._internal.hydra import Hydra
 
     from tampkit.config import register_schemas
 
     register_schemas()
     Hydra.get_mode = _mode_from_overrides  # type: ignore[method-assign]
+    ConfigLoaderImpl._apply_overrides_to_config = staticmethod(  # type: ignore[method-assign, assignment]
+        _refusing_settings_in_unchosen_groups(ConfigLoaderImpl._apply_overrides_to_config)
+    )
     try:
         hydra.main(version_base=None, config_path="pkg://tampkit_conf", config_name="tampkit")(_app)()
     except SystemExit as stop:

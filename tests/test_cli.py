@@ -46,6 +46,47 @@ def test_without_scene_lists_the_scenes(tmp_path):
     assert json.loads((tmp_path / "out" / "result.json").read_text())["status"] == "error"
 
 
+@pytest.mark.parametrize(
+    ("args", "group", "setting"),
+    [
+        (["+robot=kuka", "scene.cups=1"], "scene", "scene.cups=1"),
+        (["scene.cups=1"], "scene", "scene.cups=1"),
+        (["+robot=kuka", "++scene.cups=1"], "scene", "++scene.cups=1"),
+        (["+scene=tray_a", "robot.arm=left"], "robot", "robot.arm=left"),
+        (["-m", "+robot=kuka", "scene.cups=1,2"], "scene", "scene.cups=1"),
+        (["hydra.mode=MULTIRUN", "+robot=kuka", "scene.cups=1"], "scene", "scene.cups=1"),
+        (["-m", "+scene=tray_a,tray_b", "robot.arm=left"], "robot", "robot.arm=left"),
+        (["+robot=kuka", "scene.cups=1", "--cfg", "job"], "scene", "scene.cups=1"),
+    ],
+    ids=["scene", "scene-no-robot", "scene-force-add", "robot", "multirun", "hydra-mode", "multirun-robot", "cfg"],
+)
+def test_a_setting_inside_an_unselected_group_names_it_and_the_group(tmp_path, args, group, setting):
+    run = tampkit(*args, cwd=tmp_path)
+    choice = "tray_a" if group == "scene" else "kuka"
+    message = f"{setting} sets a key of the {group}, but no {group} is selected"
+    assert_clean_error(run, 2, message, f"+{group}=NAME", choice)
+
+
+def test_a_setting_inside_a_group_the_primary_config_selects_applies(tmp_path):
+    conf = tmp_path / "conf"
+    conf.mkdir()
+    (conf / "mine.yaml").write_text("defaults:\n  - tampkit\n  - robot: kuka\n  - scene: tray_b\n  - _self_\n")
+    out = tmp_path / "run"
+    fixed = [o for o in FAKE_OVERRIDES if not o.startswith(("+robot=", "+scene="))]
+    run = tampkit(
+        f"--config-dir={conf}",
+        "--config-name=mine",
+        *fixed,
+        "scene.cups=1",
+        f"hydra.run.dir={out}",
+        cwd=tmp_path,
+        fakes=True,
+        fake_overrides=(),
+    )
+    assert run.returncode == 0, run.stderr
+    assert "tray_b with kuka: solved with 3 actions" in run.stdout
+
+
 def test_unknown_robot_lists_the_options(tmp_path):
     run = tampkit("+robot=r2d2", "+scene=tray_a", cwd=tmp_path)
     assert_clean_error(run, 2, "r2d2", "kuka", "justin")
