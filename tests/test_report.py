@@ -8,7 +8,8 @@ import pytest
 from fake_plugin import FAKE_OVERRIDES
 from omegaconf import OmegaConf
 from PIL import Image
-from tampkit_plugins.report.pictures import DPI, Canvas, placement_heatmap
+from tampkit_plugins.report.heatmaps import placement_heatmap
+from tampkit_plugins.report.pictures import DPI, Canvas
 
 from tampkit import testing
 from tampkit.loading import scene_from_config

@@ -3,25 +3,20 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 from pathlib import Path
 
 import matplotlib.image
-import numpy as np
-import numpy.typing as npt
 from matplotlib.artist import Artist
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.cm import ScalarMappable
 from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon, Rectangle
+from tampkit_plugins.report.heatmaps import Heatmap
 from tampkit_plugins.report.shapes import colours, footprint
 
-from tampkit.components import PredicateModel
-from tampkit.mapping import literals_for, log_probability_at
-from tampkit.model import GeometricPlan, GeometricState, PrimitiveKind, Scene, SymbolicPlan, SymbolicState
-
-Heatmap = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], str]
-"""x values, y values, probabilities (len(y), len(x)) and what they are the probability of."""
+from tampkit.model import GeometricPlan, GeometricState, PrimitiveKind, Scene
 
 DPI = 110
 GRID = {"alpha": 0.3}
@@ -139,50 +134,23 @@ def _slug(text: str) -> str:
     return re.sub(r"[^a-z0-9]+", "_", text.lower()).strip("_")
 
 
-def placement_heatmap(
-    model: PredicateModel,
-    scene: Scene,
-    state: GeometricState,
-    symbolic: SymbolicState,
-    moved: str,
-    resolution: int = 60,
-) -> Heatmap:
-    """``Pr`` of the literals that placing ``moved`` had to satisfy in ``symbolic``,
-    for ``moved`` at its height anywhere over the region of the non-table objects."""
-    literals = literals_for(model, scene, symbolic, [moved])
-    region = [o for o in scene.objects if o.type != "table" and o.name != moved] or list(scene.objects)
-    xs_all = [state[o.name].position[0] + s * o.size[0] / 2 for o in region for s in (-1, 1)]
-    ys_all = [state[o.name].position[1] + s * o.size[1] / 2 for o in region for s in (-1, 1)]
-    xs = np.linspace(min(xs_all) - 0.05, max(xs_all) + 0.05, resolution)
-    ys = np.linspace(min(ys_all) - 0.05, max(ys_all) + 0.05, resolution)
-    grid_x, grid_y = np.meshgrid(xs, ys)
-    height = np.full(grid_x.size, state[moved].position[2])
-    positions = np.column_stack([grid_x.ravel(), grid_y.ravel(), height])
-    probabilities = np.exp(log_probability_at(model, scene, state, literals, moved, positions)).reshape(grid_x.shape)
-    return xs, ys, probabilities, f"Pr of {moved}'s {len(literals)} literals"
-
-
 def draw_plan(
     scene: Scene,
     plan: GeometricPlan,
     directory: Path,
-    heatmaps: tuple[PredicateModel, SymbolicPlan] | None = None,
+    heatmaps: Mapping[int, Heatmap] | None = None,
 ) -> list[Path]:
     """Write the initial scene, the scene after each placement and the final
     scene as PNGs into ``directory``; return their paths. With ``heatmaps``
-    (the predicate model and the symbolic plan), each placement's picture
-    shows where its literals hold."""
+    (by step number, see :func:`~tampkit_plugins.report.heatmaps.plan_heatmaps`),
+    each placement's picture shows where its literals hold."""
     states = [plan.initial, *(step.state for step in plan.steps)]
     canvas = Canvas(scene, states, heatmaps=heatmaps is not None)
     paths = [canvas.draw(plan.initial, "before the plan", directory / "00_initial.png")]
     for index, step in enumerate(plan.steps, start=1):
         if step.primitive.kind is not PrimitiveKind.MOVE:
             continue
-        heatmap = None
-        if heatmaps is not None:
-            model, symbolic = heatmaps
-            moved = step.action.args[step.primitive.object_arg]
-            heatmap = placement_heatmap(model, scene, step.state, symbolic.states[index], moved)
+        heatmap = heatmaps[index] if heatmaps is not None else None
         path = directory / f"{index:02d}_{_slug(str(step.action))}.png"
         paths.append(canvas.draw(step.state, f"after step {index}, {step.action}", path, heatmap))
     final = plan.steps[-1].state if plan.steps else plan.initial

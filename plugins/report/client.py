@@ -1,0 +1,107 @@
+"""The report worker as the main process sees it: one per process, reused by every run.
+
+Drawing imports matplotlib and plotly (about a second); the worker
+(:mod:`tampkit_plugins.report.worker`), started when a run starts, imports
+them on another core while the run plans, without contending for this
+process's interpreter, and draws when the run ends.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import pickle
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import weakref
+from contextlib import suppress
+
+from tampkit_plugins.report.job import DrawJob
+
+WORKER_MODULE = "tampkit_plugins.report.worker"
+DRAW_SECONDS = 120.0
+"""How long the worker may take to finish importing and draw one run's files."""
+
+
+class DrawingWorker:
+    """A report worker process that has started importing what ``outputs``
+    draw with; it is stopped when this is collected or the interpreter exits."""
+
+    def __init__(self, outputs: list[str]) -> None:
+        self._stderr = tempfile.TemporaryFile()  # noqa: SIM115  (open as long as the worker lives)
+        self.process = subprocess.Popen(
+            [sys.executable, "-P", "-m", WORKER_MODULE, *outputs],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=self._stderr,
+        )
+        self.owner = os.getpid()
+        self._finalizer = weakref.finalize(self, _stop, self.process, self.owner, 0.0)
+
+    @property
+    def alive(self) -> bool:
+        """Whether the process runs (and belongs to this process, not to a fork of it)."""
+        return self._finalizer.alive and self.owner == os.getpid() and self.process.poll() is None
+
+    def draw(self, job: DrawJob, seconds: float = DRAW_SECONDS) -> list[str]:
+        """Have the worker draw ``job`` within ``seconds``; the job's failures,
+        or one line saying how the worker was lost (it is then stopped)."""
+        assert self.process.stdin is not None and self.process.stdout is not None
+        started = time.monotonic()
+        watchdog = threading.Timer(seconds, self.process.kill)
+        watchdog.start()
+        try:
+            pickle.dump(job, self.process.stdin)
+            self.process.stdin.flush()
+            answer = self.process.stdout.readline()
+        except BrokenPipeError:
+            answer = b""
+        finally:
+            watchdog.cancel()
+        if answer:
+            failures: list[str] = json.loads(answer)
+            return failures
+        self._finalizer.detach()
+        _stop(self.process, self.owner, grace=1.0)
+        if time.monotonic() - started >= seconds:
+            return [f"the report worker drew nothing within {seconds:.0f} s and was stopped"]
+        return [f"the report worker ended ({self._exit()})"]
+
+    def _exit(self) -> str:
+        """How the worker ended, with the last line it wrote to standard error."""
+        code = self.process.returncode
+        how = f"killed by {signal.Signals(-code).name}" if code < 0 else f"exit status {code}"
+        self._stderr.seek(0)
+        lines = self._stderr.read().decode(errors="replace").strip().splitlines()
+        return f"{how}: {lines[-1]}" if lines else how
+
+
+def _stop(process: subprocess.Popen[bytes], owner: int, grace: float) -> None:
+    """End the worker (kill it if it has not ended ``grace`` seconds after its stdin closed)."""
+    if owner != os.getpid():
+        return
+    assert process.stdin is not None and process.stdout is not None
+    with suppress(BrokenPipeError):
+        process.stdin.close()
+    try:
+        process.wait(timeout=grace)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+    process.stdout.close()
+
+
+_current: DrawingWorker | None = None
+
+
+def worker(outputs: list[str]) -> DrawingWorker:
+    """This process's report worker, started (importing what ``outputs`` draw
+    with) if it has none or it has ended; raises :class:`OSError` if it cannot start."""
+    global _current
+    if _current is None or not _current.alive:
+        _current = DrawingWorker(outputs)
+    return _current
