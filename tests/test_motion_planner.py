@@ -24,7 +24,7 @@ from tampkit_plugins.ompl.collision import (
 from tampkit_plugins.ompl.grasps import top_grasps
 from tampkit_plugins.ompl.kinematics import ArmKinematics
 from tampkit_plugins.ompl.params import OmplParams
-from tampkit_plugins.ompl.planning import densify, shortcut
+from tampkit_plugins.ompl.planning import densify, duration, shortcut
 from tampkit_plugins.ompl.transforms import pose_matrix
 
 from tampkit import testing
@@ -327,3 +327,41 @@ def test_every_motion_keeps_the_clearance_from_a_fixed_block_beside_the_place() 
     assert result.status is StageStatus.OK, result.failure
     kept = _clearances(planner, result, blocked, "block")
     assert min(min(step) for step in kept) >= clearance - 1e-9, kept
+
+
+def test_free_motions_go_at_transit_speed_and_straight_moves_beside_objects_slower(tray_result: Any) -> None:
+    scene, robot, _plan, result = tray_result
+    params = OmplParams()
+    rated = _planner(scene, robot).arms[0].open.velocity
+    free = np.minimum(rated * params.transit_velocity_scale, params.transit_joint_speed)
+    grasp = result.plan.steps[0].trajectory
+    q, times = np.array(grasp.waypoints)[:, : len(rated)], np.array(grasp.times)
+    speeds = np.abs(np.diff(q, axis=0)) / np.diff(times)[:, None]
+    transit, approach = speeds[0], speeds[-1 - params.straight_steps : -1]
+    assert np.max(transit / free) == pytest.approx(1.0)
+    assert np.max(approach / (rated * params.velocity_scale)) == pytest.approx(1.0)
+
+
+def test_a_via_path_making_a_long_detour_gives_way_to_a_quicker_planned_path() -> None:
+    scene, robot = load("tray_a")
+    planner = _planner(scene, robot)
+    arm = planner.arms[0]
+    start, goal = arm.home, arm.home + np.array([1.0, 0, 0, 0, 0, 0])
+    between = arm.open.tool((start + goal)[None] / 2)[0, :3, 3]
+    blocked = _with_obstacle(scene, "lamp", tuple(between - [0, 0, 0.05]), (0.1, 0.1, 0.1))
+    checker = CollisionChecker(arm.open, scene_obstacles(blocked, dict(blocked.initial.poses)))
+    assert checker.valid(np.array([start, goal])).all() and not checker.motion_valid(start, goal, 0.02)
+
+    def paths(vias: Any, detour: float) -> Any:
+        return planner.paths.plan(
+            checker, start, goal, time_limit=1.0, simplify_time=0.02, resolution=0.02, vias=vias, detour=detour
+        )
+
+    planned = paths(tuple, np.inf).path
+    there, back = list(planned[1:-1]), list(planned[-2:0:-1])
+    detour = [[*there, goal, *back, start, *there]]
+    assert paths(lambda: detour, np.inf).path.tolist() == np.array([start, *detour[0], goal]).tolist()
+    quicker = paths(lambda: detour, 2.0)
+    assert quicker.status != "via"
+    assert duration(quicker.path, 1.0) < duration(np.array([start, *detour[0], goal]), 1.0)
+    assert checker.valid(densify(quicker.path, 0.02)).all()

@@ -22,7 +22,15 @@ class OmplParams:
     ``lift_distance`` vertically, in ``straight_steps`` Cartesian steps.
     Before planning a free motion, the planner tries via points with the tool
     ``via_height`` metres above the higher end (midway, above the goal, above
-    both ends; 0: never).
+    both ends; 0: never). A free path through via points that takes more than
+    ``via_detour`` times as long as the straight motion would (a wrist turned
+    over to reach above the start) is kept only where OMPL's path is no quicker.
+    Free motions move each joint at up to ``transit_velocity_scale`` of its
+    URDF speed and at most ``transit_joint_speed`` rad/s (faster, the
+    simulator's drives lag behind the path and overshoot where it stops), the
+    straight moves beside objects (approach, lift, lowering, retreat) at up to
+    ``velocity_scale`` of it; opening or closing the gripper takes
+    ``gripper_time`` seconds.
     ``fixed_joints`` sets joints that are never planned (a torso), which
     otherwise rest at 0 clipped to their limits. Every motion keeps
     ``clearance`` metres from the obstacles, fixed or movable, that it does
@@ -57,9 +65,12 @@ class OmplParams:
     lift_distance: float = 0.08
     straight_steps: int = 8
     via_height: float = 0.12
+    via_detour: float = 2.0
     ik_seeds: int = 6
     held_margin: float = 0.003
     velocity_scale: float = 0.5
+    transit_velocity_scale: float = 1.0
+    transit_joint_speed: float = 3.5
     gripper_time: float = 0.5
     fixed_joints: dict[str, float] = field(default_factory=dict)
     clearance: float = 0.01

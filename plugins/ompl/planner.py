@@ -343,7 +343,12 @@ class OmplMotionPlanner:
         self._held = held
         self._q[arm.name] = q_grasp
         opened, closed = arm.spec.gripper_open, arm.spec.gripper_closed
-        waypoints = [(q, opened) for q in path] + [(q, opened) for q in retreat[::-1][1:]] + [(q_grasp, closed)]
+        free, near = self._speeds(arm)
+        waypoints = [
+            *((q, opened, free) for q in path),
+            *((q, opened, near) for q in retreat[::-1][1:]),
+            (q_grasp, closed, near),
+        ]
         return Grasp(name, matrix_pose(object_in_tool)), self._trajectory(arm, waypoints)
 
     def _free_path(
@@ -369,6 +374,8 @@ class OmplMotionPlanner:
                 simplify_time=self._deadline.bounded(params.simplify_time),
                 resolution=params.resolution,
                 vias=lambda checker=checker: self._vias(arm, checker, start, goal),
+                speed=self._speeds(arm)[0],
+                detour=params.via_detour,
             )
             if result.path is not None:
                 return result.path
@@ -599,8 +606,13 @@ class OmplMotionPlanner:
         self._q[arm.name] = placed.q
         held.retreat = placed.retreat
         closed = arm.spec.gripper_closed
-        sequence = [*lift, *path[1:], *placed.lowering[1:]]
-        return self._trajectory(arm, [(q, closed) for q in sequence])
+        free, near = self._speeds(arm)
+        waypoints = [
+            *((q, closed, near) for q in lift),
+            *((q, closed, free) for q in path[1:]),
+            *((q, closed, near) for q in placed.lowering[1:]),
+        ]
+        return self._trajectory(arm, waypoints)
 
     # --- release ------------------------------------------------------------------
 
@@ -620,17 +632,19 @@ class OmplMotionPlanner:
                 message = f"step {index}: the hand cannot retreat from {held.name}"
                 raise StepFailure(_failure("no_path", message, step=index, object=held.name, arm=arm.name))
             path = retreat[0]
+        opened, closed = arm.spec.gripper_open, arm.spec.gripper_closed
+        free, near = self._speeds(arm)
+        waypoints = [(start, closed, near), *((q, opened, near) for q in path)]
         if len(self.arms) > 1:
             # Every arm but the one in use is planned around at its home: go back there.
             problems: list[Failure] = []
             home = self._free_path(index, held.name, arm, checks, path[-1], arm.home, problems)
             if home is None:
                 raise StepFailure(problems[0])
-            path = np.vstack([path, home[1:]])
+            waypoints += [(q, opened, free) for q in home[1:]]
         self._held = None
-        self._q[arm.name] = path[-1]
-        opened, closed = arm.spec.gripper_open, arm.spec.gripper_closed
-        return self._trajectory(arm, [(start, closed)] + [(q, opened) for q in path])
+        self._q[arm.name] = waypoints[-1][0]
+        return self._trajectory(arm, waypoints)
 
     # --- helpers ------------------------------------------------------------------
 
@@ -698,15 +712,20 @@ class OmplMotionPlanner:
             within_limits=within,
         )
 
-    def _trajectory(self, arm: Arm, waypoints: list[tuple[FloatArray, float]]) -> Trajectory:
-        """Timed waypoints: each joint at most ``velocity_scale`` of its URDF speed;
-        a gripper change takes ``gripper_time``."""
-        speed = arm.open.velocity * self.params.velocity_scale
+    def _speeds(self, arm: Arm) -> tuple[FloatArray, FloatArray]:
+        """The joint speeds of free motions and of straight moves beside objects."""
+        params, rated = self.params, arm.open.velocity
+        free = np.minimum(rated * params.transit_velocity_scale, params.transit_joint_speed)
+        return free, rated * params.velocity_scale
+
+    def _trajectory(self, arm: Arm, waypoints: list[tuple[FloatArray, float, FloatArray]]) -> Trajectory:
+        """Timed waypoints ``(q, gripper, speeds)``: on the way to each, no joint moves
+        faster than its entry of ``speeds``; a gripper change takes ``gripper_time``."""
         names = (*arm.spec.joints, *arm.spec.gripper_joints)
         rows, times = [], []
         previous: tuple[FloatArray, float] | None = None
         clock = 0.0
-        for q, grip in waypoints:
+        for q, grip, speed in waypoints:
             if previous is not None:
                 moved = float(np.max(np.abs(q - previous[0]) / speed))
                 changed = self.params.gripper_time if grip != previous[1] else 0.0

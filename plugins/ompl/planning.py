@@ -1,7 +1,8 @@
 """Joint-space path planning with an OMPL geometric planner and the batched collision checker.
 
 A free straight segment from start to goal, or straight segments through via
-points the caller suggests, is taken as it is; otherwise OMPL plans, checking edges
+points the caller suggests where they make no long detour, is taken as it is;
+otherwise OMPL plans, checking edges
 through a :class:`ompl.base.MotionValidator` subclass that interpolates the
 whole edge at the configured resolution and checks all its states in one
 vectorised call. The path is then shortened here
@@ -87,23 +88,53 @@ class JointSpacePlanner:
         simplify_time: float,
         resolution: float,
         vias: Callable[[], Iterable[list[FloatArray]]] = tuple,
+        speed: FloatArray | float = 1.0,
+        detour: float = np.inf,
     ) -> PathResult:
         """A path from ``start`` to ``goal``; both must be valid. A free straight
-        segment, or the segments through the first free sequence of configurations
-        that ``vias()`` suggests, is returned as it is, without calling OMPL; a
-        planned path is shortened for at most ``simplify_time`` seconds."""
+        segment is returned as it is, without calling OMPL, and so are the segments
+        through the first free sequence of configurations that ``vias()`` suggests if
+        they take at most ``detour`` times as long as the straight segment would
+        (:func:`duration` at the joints' ``speed``). Otherwise OMPL plans, its path is
+        shortened for at most ``simplify_time`` seconds, and the quicker of it and the
+        quickest free via path is returned."""
+        import time
+
+        started = time.perf_counter()
+        if checker.motion_valid(start, goal, resolution):
+            return PathResult(np.array([start, goal]), "direct", time.perf_counter() - started)
+        longest = detour * duration(np.array([start, goal]), speed)
+        best_via: FloatArray | None = None
+        for waypoints in vias():
+            path = np.array([start, *waypoints, goal])
+            if all(checker.motion_valid(a, b, resolution) for a, b in itertools.pairwise(path)):
+                if duration(path, speed) <= longest:
+                    return PathResult(path, "via", time.perf_counter() - started)
+                if best_via is None or duration(path, speed) < duration(best_via, speed):
+                    best_via = path
+        planned = self._planned(checker, start, goal, time_limit, simplify_time, resolution)
+        if best_via is not None and (
+            planned.path is None or duration(best_via, speed) <= duration(planned.path, speed)
+        ):
+            return PathResult(best_via, "via", time.perf_counter() - started)
+        return PathResult(planned.path, planned.status, time.perf_counter() - started)
+
+    def _planned(
+        self,
+        checker: CollisionChecker,
+        start: FloatArray,
+        goal: FloatArray,
+        time_limit: float,
+        simplify_time: float,
+        resolution: float,
+    ) -> PathResult:
+        """OMPL's path from ``start`` to ``goal``, shortened (or ``None`` with OMPL's status)."""
         import time
 
         from ompl import base as ob
         from ompl import geometric as og
 
         started = time.perf_counter()
-        if checker.motion_valid(start, goal, resolution):
-            return PathResult(np.array([start, goal]), "direct", time.perf_counter() - started)
-        for waypoints in vias():
-            path = np.array([start, *waypoints, goal])
-            if all(checker.motion_valid(a, b, resolution) for a, b in itertools.pairwise(path)):
-                return PathResult(path, "via", time.perf_counter() - started)
         dof = len(start)
         space = ob.RealVectorStateSpace(dof)
         bounds = ob.RealVectorBounds(dof)
@@ -141,6 +172,11 @@ class JointSpacePlanner:
         if simplify_time > 0:
             path = shortcut(checker, path, resolution, self.rng, self.shortcuts, time.perf_counter() + simplify_time)
         return PathResult(path, status.asString(), time.perf_counter() - started)
+
+
+def duration(path: FloatArray, speed: FloatArray | float) -> float:
+    """How long ``path`` (K, n) takes with each joint at most at its ``speed`` on every segment."""
+    return float(np.sum(np.max(np.abs(np.diff(path, axis=0)) / speed, axis=1)))
 
 
 def _drop_vertices(checker: CollisionChecker, path: FloatArray, resolution: float) -> FloatArray:
