@@ -332,14 +332,21 @@ def test_every_motion_keeps_the_clearance_from_a_fixed_block_beside_the_place() 
 def test_free_motions_go_at_transit_speed_and_straight_moves_beside_objects_slower(tray_result: Any) -> None:
     scene, robot, _plan, result = tray_result
     params = OmplParams()
-    rated = _planner(scene, robot).arms[0].open.velocity
+    kinematics = _planner(scene, robot).arms[0].open
+    rated = kinematics.velocity
     free = np.minimum(rated * params.transit_velocity_scale, params.transit_joint_speed)
     grasp = result.plan.steps[0].trajectory
     q, times = np.array(grasp.waypoints)[:, : len(rated)], np.array(grasp.times)
-    speeds = np.abs(np.diff(q, axis=0)) / np.diff(times)[:, None]
-    transit, approach = speeds[0], speeds[-1 - params.straight_steps : -1]
-    assert np.max(transit / free) == pytest.approx(1.0)
-    assert np.max(approach / (rated * params.velocity_scale)) == pytest.approx(1.0)
+    seconds = np.diff(times)
+    joint_speeds = np.abs(np.diff(q, axis=0)) / seconds[:, None]
+    tool_speeds = np.linalg.norm(np.diff(kinematics.tool(q)[:, :3, 3], axis=0), axis=1) / seconds
+    assert np.max(joint_speeds[0] / free) == pytest.approx(1.0)
+    approach = slice(-1 - params.straight_steps, -1)
+    joint_share = np.max(joint_speeds[approach] / (rated * params.velocity_scale), axis=1)
+    tool_share = tool_speeds[approach] / params.straight_speed
+    assert np.all(joint_share <= 1 + 1e-9) and np.all(tool_share <= 1 + 1e-9)
+    np.testing.assert_allclose(np.maximum(joint_share, tool_share), 1.0)
+    assert tool_speeds[0] > params.straight_speed
 
 
 def test_a_via_path_making_a_long_detour_gives_way_to_a_quicker_planned_path() -> None:

@@ -29,7 +29,8 @@ class OmplParams:
     URDF speed and at most ``transit_joint_speed`` rad/s (faster, the
     simulator's drives lag behind the path and overshoot where it stops), the
     straight moves beside objects (approach, lift, lowering, retreat) at up to
-    ``velocity_scale`` of it; opening or closing the gripper takes
+    ``velocity_scale`` of it and with the tool at most ``straight_speed`` m/s
+    (a fast hand that stops beside a cup overshoots into it); opening or closing the gripper takes
     ``gripper_time`` seconds.
     ``fixed_joints`` sets joints that are never planned (a torso), which
     otherwise rest at 0 clipped to their limits. Every motion keeps
@@ -71,6 +72,7 @@ class OmplParams:
     velocity_scale: float = 0.5
     transit_velocity_scale: float = 1.0
     transit_joint_speed: float = 3.5
+    straight_speed: float = 0.5
     gripper_time: float = 0.5
     fixed_joints: dict[str, float] = field(default_factory=dict)
     clearance: float = 0.01

@@ -18,7 +18,7 @@ import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from tampkit_plugins.ompl.arm import Arm, IkOutcome
@@ -374,7 +374,7 @@ class OmplMotionPlanner:
                 simplify_time=self._deadline.bounded(params.simplify_time),
                 resolution=params.resolution,
                 vias=lambda checker=checker: self._vias(arm, checker, start, goal),
-                speed=self._speeds(arm)[0],
+                speed=self._speeds(arm)[0].joints,
                 detour=params.via_detour,
             )
             if result.path is not None:
@@ -712,30 +712,41 @@ class OmplMotionPlanner:
             within_limits=within,
         )
 
-    def _speeds(self, arm: Arm) -> tuple[FloatArray, FloatArray]:
-        """The joint speeds of free motions and of straight moves beside objects."""
+    def _speeds(self, arm: Arm) -> tuple[_SpeedLimit, _SpeedLimit]:
+        """How fast free motions and straight moves beside objects may go."""
         params, rated = self.params, arm.open.velocity
         free = np.minimum(rated * params.transit_velocity_scale, params.transit_joint_speed)
-        return free, rated * params.velocity_scale
+        return _SpeedLimit(free, np.inf), _SpeedLimit(rated * params.velocity_scale, params.straight_speed)
 
-    def _trajectory(self, arm: Arm, waypoints: list[tuple[FloatArray, float, FloatArray]]) -> Trajectory:
-        """Timed waypoints ``(q, gripper, speeds)``: on the way to each, no joint moves
-        faster than its entry of ``speeds``; a gripper change takes ``gripper_time``."""
+    def _trajectory(self, arm: Arm, waypoints: list[tuple[FloatArray, float, _SpeedLimit]]) -> Trajectory:
+        """Timed waypoints ``(q, gripper, limit)``: on the way to each, no joint and not the
+        tool go faster than ``limit`` allows; a gripper change takes ``gripper_time``."""
         names = (*arm.spec.joints, *arm.spec.gripper_joints)
+        tools = arm.open.tool(np.array([q for q, _, _ in waypoints]))[:, :3, 3]
         rows, times = [], []
-        previous: tuple[FloatArray, float] | None = None
+        previous: tuple[FloatArray, float, FloatArray] | None = None
         clock = 0.0
-        for q, grip, speed in waypoints:
+        for (q, grip, limit), tool in zip(waypoints, tools, strict=True):
             if previous is not None:
-                moved = float(np.max(np.abs(q - previous[0]) / speed))
+                moved = max(
+                    float(np.max(np.abs(q - previous[0]) / limit.joints)),
+                    float(np.linalg.norm(tool - previous[2])) / limit.tool,
+                )
                 changed = self.params.gripper_time if grip != previous[1] else 0.0
                 if moved < 1e-9 and not changed:
                     continue
                 clock += max(moved, changed)
             rows.append(tuple(float(v) for v in q) + (float(grip),) * len(arm.spec.gripper_joints))
             times.append(clock)
-            previous = (q, grip)
+            previous = (q, grip, tool)
         return Trajectory(names, tuple(rows), tuple(times))
+
+
+class _SpeedLimit(NamedTuple):
+    """The highest speed of each joint (rad/s or m/s) and of the tool (m/s) on a segment."""
+
+    joints: FloatArray
+    tool: float
 
 
 _OMPL_SEED: list[int] = []
