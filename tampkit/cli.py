@@ -7,6 +7,7 @@ to be a run (Hydra alone takes about 0.4 s to import).
 
 from __future__ import annotations
 
+import functools
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -100,6 +101,7 @@ def _refusing_settings_in_unchosen_groups(apply: ApplyOverrides) -> ApplyOverrid
     selects in its defaults list counts as selected."""
     from hydra.errors import ConfigCompositionException
 
+    @functools.wraps(apply)
     def apply_each(overrides: list[Override], cfg: DictConfig) -> None:
         for override in overrides:
             group, inside, _ = override.key_or_group.partition(".")
@@ -164,8 +166,9 @@ def main() -> None:
 
     register_schemas()
     Hydra.get_mode = _mode_from_overrides  # type: ignore[method-assign]
+    apply = ConfigLoaderImpl._apply_overrides_to_config
     ConfigLoaderImpl._apply_overrides_to_config = staticmethod(  # type: ignore[method-assign, assignment]
-        _refusing_settings_in_unchosen_groups(ConfigLoaderImpl._apply_overrides_to_config)
+        _refusing_settings_in_unchosen_groups(getattr(apply, "__wrapped__", apply))
     )
     try:
         hydra.main(version_base=None, config_path="pkg://tampkit_conf", config_name="tampkit")(_app)()
