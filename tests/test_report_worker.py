@@ -89,11 +89,11 @@ def test_a_worker_that_cannot_start_is_one_warning(tmp_path, capsys, fresh_worke
     assert result.status is RunStatus.SOLVED and (tmp_path / "result.json").exists()
     lines = capsys.readouterr().err.splitlines()
     assert len(lines) == 1 and lines[0].startswith("tampkit: warning: could not start the report worker")
-    assert lines[0].endswith("no pictures or animation")
+    assert lines[0].endswith("; no pictures") and (tmp_path / "plan.html").exists()
 
 
 def test_the_worker_ends_when_its_input_closes(fresh_worker):
-    worker = client.worker(["pictures"])
+    worker = client.worker()
     assert worker.process.stdin is not None
     worker.process.stdin.close()
     assert worker.process.wait(timeout=30) == 0

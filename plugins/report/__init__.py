@@ -9,10 +9,11 @@ section asks (``output.pictures``, ``output.animation``):
 * ``plan.html``: a self-contained 3D animation of the plan (plotly, with its
   JavaScript inlined, so it opens in a browser without network).
 
-They are drawn by the report worker (:mod:`tampkit_plugins.report.client`),
-which imports matplotlib and plotly while the run plans; the run's end waits
-for the files. What fails there is one warning line on standard error; the
-run's ``result.json`` is written before, whatever happens here.
+The pictures are drawn by the report worker
+(:mod:`tampkit_plugins.report.client`), which imports matplotlib while the
+run plans, and the animation here meanwhile; the run's end waits for the
+files. What fails is one warning line on standard error; the run's
+``result.json`` is written before, whatever happens here.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from tampkit_plugins.report.client import DrawingWorker, worker
-from tampkit_plugins.report.job import ANIMATION, PICTURES, DrawJob
+from tampkit_plugins.report.job import PicturesJob, failure
 
 from tampkit import hookimpl
 
@@ -35,13 +36,12 @@ if TYPE_CHECKING:
 
 class Reporter:
     """Observer that starts the report worker and remembers the scene at run
-    start, and has the worker draw the plan at run end."""
+    start, and draws the plan at run end."""
 
     def __init__(self) -> None:
         self._scene: Scene | None = None
         self._options: dict[str, object] = {}
         self._model: PredicateModel | None = None
-        self._outputs: tuple[str, ...] = ()
         self._worker: DrawingWorker | None = None
         self._not_started = ""
 
@@ -50,32 +50,39 @@ class Reporter:
         self._scene = run.scene
         self._options = dict(run.output)
         self._model = run.predicates
-        self._outputs = tuple(o for o in (PICTURES, ANIMATION) if self._options.get(o, True))
         self._worker, self._not_started = None, ""
-        if run.output_dir is not None and self._outputs:
+        if run.output_dir is not None and self._options.get("pictures", True):
             try:
-                self._worker = worker(list(self._outputs))
+                self._worker = worker()
             except OSError as error:
-                self._not_started = f"could not start the report worker ({error}); no {' or '.join(self._outputs)}"
+                self._not_started = f"could not start the report worker ({error}); no pictures"
 
     @hookimpl
     def tampkit_on_run_end(self, result: RunResult, output_dir: Path | None) -> None:
-        if output_dir is None or self._scene is None or result.geometric_plan is None or not self._outputs:
+        if output_dir is None or self._scene is None or result.geometric_plan is None:
             return
         failures = [self._not_started] if self._not_started else []
-        heatmaps = None
-        if PICTURES in self._outputs and self._options.get("heatmaps", False) and self._model and result.symbolic_plan:
-            from tampkit_plugins.report.heatmaps import plan_heatmaps
-
-            try:
-                heatmaps = plan_heatmaps(self._model, self._scene, result.geometric_plan, result.symbolic_plan)
-            except Exception as error:  # whatever goes wrong here, the run's result stands
-                failures.append(f"could not compute the heatmaps: {type(error).__name__}: {error}")
         if self._worker is not None:
-            job = DrawJob(self._scene, result.geometric_plan, output_dir, self._outputs, heatmaps)
-            failures += self._worker.draw(job)
-        for failure in failures:
-            print(f"tampkit: warning: {failure}", file=sys.stderr)
+            heatmaps = None
+            if self._options.get("heatmaps", False) and self._model is not None and result.symbolic_plan:
+                from tampkit_plugins.report.heatmaps import plan_heatmaps
+
+                try:
+                    heatmaps = plan_heatmaps(self._model, self._scene, result.geometric_plan, result.symbolic_plan)
+                except Exception as error:  # whatever goes wrong here, the run's result stands
+                    failures.append(failure("heatmaps", error))
+            self._worker.send(PicturesJob(self._scene, result.geometric_plan, output_dir / "pictures", heatmaps))
+        if self._options.get("animation", True):
+            try:
+                from tampkit_plugins.report.animation import animate_plan
+
+                animate_plan(self._scene, result.geometric_plan, output_dir / "plan.html")
+            except Exception as error:  # whatever goes wrong drawing, the run's result stands
+                failures.append(failure("animation", error))
+        if self._worker is not None:
+            failures += self._worker.answer()
+        for line in failures:
+            print(f"tampkit: warning: {line}", file=sys.stderr)
 
 
 reporter = Reporter()

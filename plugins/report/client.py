@@ -1,8 +1,8 @@
 """The report worker as the main process sees it: one per process, reused by every run.
 
-Drawing imports matplotlib and plotly (about a second); the worker
+The pictures import matplotlib (most of a second); the worker
 (:mod:`tampkit_plugins.report.worker`), started when a run starts, imports
-them on another core while the run plans, without contending for this
+it on another core while the run plans, without contending for this
 process's interpreter, and draws when the run ends.
 """
 
@@ -20,26 +20,29 @@ import time
 import weakref
 from contextlib import suppress
 
-from tampkit_plugins.report.job import DrawJob
+from tampkit_plugins.report.job import PicturesJob
 
 WORKER_MODULE = "tampkit_plugins.report.worker"
 DRAW_SECONDS = 120.0
-"""How long the worker may take to finish importing and draw one run's files."""
+"""How long the worker may take to finish importing and draw one run's pictures."""
 
 
 class DrawingWorker:
-    """A report worker process that has started importing what ``outputs``
-    draw with; it is stopped when this is collected or the interpreter exits."""
+    """A report worker process that has started importing what the pictures
+    are drawn with; it is stopped when this is collected or the interpreter exits."""
 
-    def __init__(self, outputs: list[str]) -> None:
+    def __init__(self) -> None:
         self._stderr = tempfile.TemporaryFile()  # noqa: SIM115  (open as long as the worker lives)
         self.process = subprocess.Popen(
-            [sys.executable, "-P", "-m", WORKER_MODULE, *outputs],
+            [sys.executable, "-P", "-m", WORKER_MODULE],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             stderr=self._stderr,
         )
         self.owner = os.getpid()
+        self._sent = 0.0
+        self._seconds = DRAW_SECONDS
+        self._watchdog: threading.Timer | None = None
         self._finalizer = weakref.finalize(self, _stop, self.process, self.owner, 0.0)
 
     @property
@@ -47,28 +50,34 @@ class DrawingWorker:
         """Whether the process runs (and belongs to this process, not to a fork of it)."""
         return self._finalizer.alive and self.owner == os.getpid() and self.process.poll() is None
 
-    def draw(self, job: DrawJob, seconds: float = DRAW_SECONDS) -> list[str]:
-        """Have the worker draw ``job`` within ``seconds``; the job's failures,
-        or one line saying how the worker was lost (it is then stopped)."""
-        assert self.process.stdin is not None and self.process.stdout is not None
-        started = time.monotonic()
-        watchdog = threading.Timer(seconds, self.process.kill)
-        watchdog.start()
-        try:
+    def send(self, job: PicturesJob, seconds: float = DRAW_SECONDS) -> None:
+        """Have the worker start drawing ``job``; it must have finished
+        ``seconds`` from now, or it is stopped (see :meth:`answer`)."""
+        assert self.process.stdin is not None
+        self._sent = time.monotonic()
+        self._seconds = seconds
+        self._watchdog = threading.Timer(seconds, self.process.kill)
+        self._watchdog.start()
+        with suppress(BrokenPipeError):  # the worker has ended: the answer says how
             pickle.dump(job, self.process.stdin)
             self.process.stdin.flush()
+
+    def answer(self) -> list[str]:
+        """The failures of the job last sent, once it is drawn, or one line
+        saying how the worker was lost (it is then stopped)."""
+        assert self.process.stdout is not None
+        try:
             answer = self.process.stdout.readline()
-        except BrokenPipeError:
-            answer = b""
         finally:
-            watchdog.cancel()
+            if self._watchdog is not None:
+                self._watchdog.cancel()
         if answer:
             failures: list[str] = json.loads(answer)
             return failures
         self._finalizer.detach()
         _stop(self.process, self.owner, grace=1.0)
-        if time.monotonic() - started >= seconds:
-            return [f"the report worker drew nothing within {seconds:.0f} s and was stopped"]
+        if time.monotonic() - self._sent >= self._seconds:
+            return [f"the report worker drew nothing within {self._seconds:.0f} s and was stopped"]
         return [f"the report worker ended ({self._exit()})"]
 
     def _exit(self) -> str:
@@ -98,10 +107,10 @@ def _stop(process: subprocess.Popen[bytes], owner: int, grace: float) -> None:
 _current: DrawingWorker | None = None
 
 
-def worker(outputs: list[str]) -> DrawingWorker:
-    """This process's report worker, started (importing what ``outputs`` draw
-    with) if it has none or it has ended; raises :class:`OSError` if it cannot start."""
+def worker() -> DrawingWorker:
+    """This process's report worker, started if it has none or it has ended;
+    raises :class:`OSError` if it cannot start."""
     global _current
     if _current is None or not _current.alive:
-        _current = DrawingWorker(outputs)
+        _current = DrawingWorker()
     return _current

@@ -1,35 +1,40 @@
-"""The report worker: ``python -m tampkit_plugins.report.worker [OUTPUT ...]``.
+"""The report worker: ``python -m tampkit_plugins.report.worker``.
 
-It imports the drawing modules of the named outputs (``pictures``,
-``animation``) at once, while the run that started it plans, then draws each
-:class:`~tampkit_plugins.report.job.DrawJob` pickled to its standard input
-and answers each with one JSON line on its standard output: the list of the
-job's failures (empty when every file was written). It ends when its
-standard input closes.
+It imports matplotlib at once, while the run that started it plans, then
+draws each :class:`~tampkit_plugins.report.job.PicturesJob` pickled to its
+standard input and answers each with one JSON line on its standard output:
+the list of the job's failures (empty when every picture was written). It
+ends when its standard input closes.
 """
 
 from __future__ import annotations
 
-import importlib
 import json
 import pickle
 import sys
 
-from tampkit_plugins.report.job import DRAWING_MODULES, draw
+from tampkit_plugins.report.job import PicturesJob, failure
+from tampkit_plugins.report.pictures import draw_plan
 
 
-def main(outputs: list[str]) -> None:
-    """Import what ``outputs`` draw with, then serve jobs until standard input closes."""
-    for output in outputs:
-        for module in DRAWING_MODULES[output]:
-            importlib.import_module(module)
+def draw_pictures(job: PicturesJob) -> list[str]:
+    """Write ``job``'s pictures; a line saying why if that failed."""
+    try:
+        draw_plan(job.scene, job.plan, job.directory, job.heatmaps)
+    except Exception as error:  # whatever goes wrong drawing, the run's result stands
+        return [failure("pictures", error)]
+    return []
+
+
+def main() -> None:
+    """Serve jobs until standard input closes."""
     while True:
         try:
             job = pickle.load(sys.stdin.buffer)
         except EOFError:
             return
-        print(json.dumps(draw(job)), flush=True)
+        print(json.dumps(draw_pictures(job)), flush=True)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    main()
