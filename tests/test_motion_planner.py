@@ -334,7 +334,7 @@ def test_free_motions_go_at_transit_speed_and_straight_moves_beside_objects_slow
     params = OmplParams()
     kinematics = _planner(scene, robot).arms[0].open
     rated = kinematics.velocity
-    free = np.minimum(rated * params.transit_velocity_scale, params.transit_joint_speed)
+    free = rated * params.transit_velocity_scale
     grasp = result.plan.steps[0].trajectory
     q, times = np.array(grasp.waypoints)[:, : len(rated)], np.array(grasp.times)
     seconds = np.diff(times)

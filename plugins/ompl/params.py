@@ -10,9 +10,11 @@ class OmplParams:
     """How the ``ompl`` motion planner plans.
 
     ``planner`` names an OMPL geometric planner; ``time_limit`` bounds each
-    free motion and ``simplify_time`` its shortcutting (seconds), which drops
-    the vertices a straight segment can skip and then tries ``shortcuts``
-    straight cuts between random points of the path. Edges are
+    free motion. Its path is shortened: the vertices a straight segment can
+    skip are dropped, then ``shortcuts`` straight cuts between random points
+    of the path are tried (``simplify_time`` seconds bound that only as a
+    safety net, so that a seed gives the same path however busy the machine
+    is). Edges are
     checked every ``resolution`` radians (joint-space distance). Grasps are
     tried from above at ``top_grasp_yaws`` (degrees about the object's axis,
     each of ``top_grasp_depths`` metres below its top, deepest first) and, when ``side_grasps``, from
@@ -26,8 +28,8 @@ class OmplParams:
     ``via_detour`` times as long as the straight motion would (a wrist turned
     over to reach above the start) is kept only where OMPL's path is no quicker.
     Free motions move each joint at up to ``transit_velocity_scale`` of its
-    URDF speed and at most ``transit_joint_speed`` rad/s (faster, the
-    simulator's drives lag behind the path and overshoot where it stops), the
+    URDF speed (faster, the simulator's drives cut the path's corners: at
+    full speed the KUKA's overshoot into the cups it stops beside), the
     straight moves beside objects (approach, lift, lowering, retreat) at up to
     ``velocity_scale`` of it and with the tool at most ``straight_speed`` m/s
     (a fast hand that stops beside a cup overshoots into it); opening or closing the gripper takes
@@ -53,7 +55,7 @@ class OmplParams:
 
     planner: str = "RRTConnect"
     time_limit: float = 1.0
-    simplify_time: float = 0.02
+    simplify_time: float = 1.0
     shortcuts: int = 10
     resolution: float = 0.02
     planner_range: float = 0.0
@@ -70,8 +72,7 @@ class OmplParams:
     ik_seeds: int = 6
     held_margin: float = 0.003
     velocity_scale: float = 0.5
-    transit_velocity_scale: float = 1.0
-    transit_joint_speed: float = 3.5
+    transit_velocity_scale: float = 0.5
     straight_speed: float = 0.5
     gripper_time: float = 0.5
     fixed_joints: dict[str, float] = field(default_factory=dict)

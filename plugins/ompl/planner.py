@@ -715,8 +715,8 @@ class OmplMotionPlanner:
     def _speeds(self, arm: Arm) -> tuple[_SpeedLimit, _SpeedLimit]:
         """How fast free motions and straight moves beside objects may go."""
         params, rated = self.params, arm.open.velocity
-        free = np.minimum(rated * params.transit_velocity_scale, params.transit_joint_speed)
-        return _SpeedLimit(free, np.inf), _SpeedLimit(rated * params.velocity_scale, params.straight_speed)
+        free = _SpeedLimit(rated * params.transit_velocity_scale, np.inf)
+        return free, _SpeedLimit(rated * params.velocity_scale, params.straight_speed)
 
     def _trajectory(self, arm: Arm, waypoints: list[tuple[FloatArray, float, _SpeedLimit]]) -> Trajectory:
         """Timed waypoints ``(q, gripper, limit)``: on the way to each, no joint and not the
