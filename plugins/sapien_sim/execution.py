@@ -46,6 +46,9 @@ from tampkit.timing import Deadline
 TIMEOUT = "timeout"
 """The reason of the failure returned when the deadline passes."""
 
+HOLD_UNTIL_WITHIN = 0.1
+"""The hold at a trajectory's end stops once every arm joint is within this share of ``joint_tolerance``."""
+
 _DEADLINE_EVERY = 64
 _NO_CONTACTS = ContactRules(None, frozenset())
 
@@ -236,10 +239,13 @@ class Execution:
                 gap=gap,
             )
         start, drive = self.time, control.drive(profile)
+        end, target = start + profile.duration, profile.end[arm_joints]
+        converged = self.params.joint_tolerance * HOLD_UNTIL_WITHIN
         failure = self._advance(
             profile.duration + self.params.hold_seconds,
             rules,
             lambda end: drive(end - start),
+            until=lambda: self.time >= end and bool(np.all(np.abs(control.positions(arm_names) - target) < converged)),
             breaks=[start + t for t in profile.times],
         )
         if failure is not None:
