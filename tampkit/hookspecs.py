@@ -20,8 +20,9 @@ Two sorts of hook:
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import pluggy
 
@@ -55,6 +56,15 @@ def tampkit_register_components(registry: ComponentRegistry) -> None:
 
 
 # --- Observers --------------------------------------------------------------------
+
+
+@hookspec
+def tampkit_on_setup(output_dir: Path | None, output: Mapping[str, Any]) -> None:
+    """Called once before a run's components are built (which imports their
+    libraries and can take a second), with the directory the run writes into
+    (``None`` when it writes no files) and its ``output`` config section.
+    Observers start slow preparations here, such as a reporter's drawing
+    process, so that they overlap the set-up. Returns nothing."""
 
 
 @hookspec

@@ -15,10 +15,11 @@ from __future__ import annotations
 
 import importlib
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from importlib.metadata import entry_points
 from pathlib import Path
+from typing import Any
 
 import pluggy
 
@@ -109,6 +110,9 @@ class PluginHost:
             PluginInfo(name, self._distributions.get(name), tuple(s for s in specs if s.plugin == name))
             for name, _ in sorted(self._manager.list_name_plugin())
         ]
+
+    def on_setup(self, output_dir: Path | None, output: Mapping[str, Any]) -> None:
+        self._manager.hook.tampkit_on_setup(output_dir=output_dir, output=output)
 
     def on_run_start(self, run: RunInfo) -> None:
         self._manager.hook.tampkit_on_run_start(run=run)

@@ -102,6 +102,7 @@ def execute(cfg: DictConfig, output_dir: Path | None, host: PluginHost | None = 
     that becomes an ``error`` result whose failure names the culprit."""
     try:
         host = host or PluginHost.load()
+        host.on_setup(output_dir, _plain(cfg.output))
         driver = build_driver(cfg, host, output_dir)
     except (InputError, PluginLoadError) as error:
         result = setup_failure(cfg, error)

@@ -148,6 +148,10 @@ def test_observers_hear_every_stage_and_backtrack():
 
     class Recorder:
         @hookimpl
+        def tampkit_on_setup(self, output_dir, output):
+            events.append(("setup", output_dir, output["pictures"]))
+
+        @hookimpl
         def tampkit_on_run_start(self, run):
             events.append(("start", run.scene.name))
 
@@ -167,6 +171,7 @@ def test_observers_hear_every_stage_and_backtrack():
         [*FAKE_OVERRIDES, "++motion.params.fail_first=1"], plugins={"fake": fake_plugin, "recorder": Recorder()}
     )
     assert events == [
+        ("setup", None, True),
         ("start", "tray_a"),
         ("classify", "ok"),
         ("symbolic", "ok"),

@@ -11,16 +11,17 @@ section asks (``output.pictures``, ``output.animation``):
 
 The pictures are drawn by the report worker
 (:mod:`tampkit_plugins.report.client`), which imports matplotlib while the
-run plans, and the animation here meanwhile; the run's end waits for the
-files. What fails is one warning line on standard error; the run's
+run's components are built and it plans, and the animation here meanwhile;
+the run's end waits for the files. What fails is one warning line on standard error; the run's
 ``result.json`` is written before, whatever happens here.
 """
 
 from __future__ import annotations
 
 import sys
+from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from tampkit_plugins.report.client import DrawingWorker, worker
 from tampkit_plugins.report.job import PicturesJob, failure
@@ -35,8 +36,8 @@ if TYPE_CHECKING:
 
 
 class Reporter:
-    """Observer that starts the report worker and remembers the scene at run
-    start, and draws the plan at run end."""
+    """Observer that starts the report worker when a run is set up, remembers
+    the scene at run start, and draws the plan at run end."""
 
     def __init__(self) -> None:
         self._scene: Scene | None = None
@@ -46,16 +47,19 @@ class Reporter:
         self._not_started = ""
 
     @hookimpl
-    def tampkit_on_run_start(self, run: RunInfo) -> None:
-        self._scene = run.scene
-        self._options = dict(run.output)
-        self._model = run.predicates
+    def tampkit_on_setup(self, output_dir: Path | None, output: Mapping[str, Any]) -> None:
         self._worker, self._not_started = None, ""
-        if run.output_dir is not None and self._options.get("pictures", True):
+        if output_dir is not None and output.get("pictures", True):
             try:
                 self._worker = worker()
             except OSError as error:
                 self._not_started = f"could not start the report worker ({error}); no pictures"
+
+    @hookimpl
+    def tampkit_on_run_start(self, run: RunInfo) -> None:
+        self._scene = run.scene
+        self._options = dict(run.output)
+        self._model = run.predicates
 
     @hookimpl
     def tampkit_on_run_end(self, result: RunResult, output_dir: Path | None) -> None:

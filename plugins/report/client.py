@@ -1,7 +1,7 @@
 """The report worker as the main process sees it: one per process, reused by every run.
 
 The pictures import matplotlib (most of a second); the worker
-(:mod:`tampkit_plugins.report.worker`), started when a run starts, imports
+(:mod:`tampkit_plugins.report.worker`), started when a run is set up, imports
 it on another core while the run plans, without contending for this
 process's interpreter, and draws when the run ends.
 """
