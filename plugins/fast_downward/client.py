@@ -33,8 +33,6 @@ from __future__ import annotations
 import itertools
 import os
 import signal
-import subprocess
-import sys
 import tempfile
 import threading
 import time
@@ -44,11 +42,11 @@ from dataclasses import replace
 from pathlib import Path
 
 from tampkit_plugins.fast_downward.params import PlannerParams
-from tampkit_plugins.fast_downward.processes import stop_process
 from tampkit_plugins.fast_downward.protocol import Close, FrameReader, Open, Plan, Reply, frame, write
 from tampkit_plugins.fast_downward.results import planner_failure
 
 from tampkit import resources
+from tampkit.child_processes import start_module, stop_own_process
 from tampkit.components import ComponentContext, StageStatus, SymbolicPlanRequest, SymbolicPlanResult, SymbolicProblem
 from tampkit.errors import InputError
 from tampkit.model import SymbolicState
@@ -78,13 +76,7 @@ class Worker:
 
     def __init__(self) -> None:
         self._stderr = tempfile.TemporaryFile()  # noqa: SIM115  (open as long as the worker lives)
-        self.process = subprocess.Popen(
-            [sys.executable, "-P", "-m", WORKER_MODULE],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            stderr=self._stderr,
-            cwd=tempfile.gettempdir(),
-        )
+        self.process = start_module(WORKER_MODULE, self._stderr, cwd=tempfile.gettempdir())
         assert self.process.stdin is not None and self.process.stdout is not None
         os.set_blocking(self.process.stdin.fileno(), False)
         self.owner = os.getpid()
@@ -94,7 +86,7 @@ class Worker:
         self._answered = False
         self._seq = itertools.count()
         self._replies: dict[int, Reply] = {}
-        self._finalizer = weakref.finalize(self, _stop, self.process, self.owner)
+        self._finalizer = weakref.finalize(self, stop_own_process, self.process, self.owner, 2.0)
 
     @property
     def alive(self) -> bool:
@@ -153,12 +145,6 @@ class Worker:
         self._stderr.seek(max(0, self._stderr.tell() - LOG_CHARACTERS))
         log = self._stderr.read().decode(errors="replace")
         return WorkerLost(f"{what}; the next call starts a new one", log)
-
-
-def _stop(process: subprocess.Popen[bytes], owner: int) -> None:
-    """End the worker: closing its stdin ends it (and its fork servers); kill it if it does not."""
-    if owner == os.getpid():
-        stop_process(process, grace=2.0)
 
 
 _current: Worker | None = None

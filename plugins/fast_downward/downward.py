@@ -40,7 +40,8 @@ from typing import Any
 from tampkit_plugins.fast_downward.domain import DomainText
 from tampkit_plugins.fast_downward.evaluate import Step
 from tampkit_plugins.fast_downward.pddl import read_plan
-from tampkit_plugins.fast_downward.processes import stop_process
+
+from tampkit.child_processes import stop_process
 
 STARTUP_SECONDS = 30.0
 """How long a fork server may take to import its translator (it needs about 0.1 s)."""

@@ -12,8 +12,6 @@ import json
 import os
 import pickle
 import signal
-import subprocess
-import sys
 import tempfile
 import threading
 import time
@@ -21,6 +19,8 @@ import weakref
 from contextlib import suppress
 
 from tampkit_plugins.report.job import PicturesJob
+
+from tampkit.child_processes import start_module, stop_own_process
 
 WORKER_MODULE = "tampkit_plugins.report.worker"
 DRAW_SECONDS = 120.0
@@ -33,17 +33,12 @@ class DrawingWorker:
 
     def __init__(self) -> None:
         self._stderr = tempfile.TemporaryFile()  # noqa: SIM115  (open as long as the worker lives)
-        self.process = subprocess.Popen(
-            [sys.executable, "-P", "-m", WORKER_MODULE],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            stderr=self._stderr,
-        )
+        self.process = start_module(WORKER_MODULE, self._stderr)
         self.owner = os.getpid()
         self._sent = 0.0
         self._seconds = DRAW_SECONDS
         self._watchdog: threading.Timer | None = None
-        self._finalizer = weakref.finalize(self, _stop, self.process, self.owner, 0.0)
+        self._finalizer = weakref.finalize(self, stop_own_process, self.process, self.owner, 0.0)
 
     @property
     def alive(self) -> bool:
@@ -75,7 +70,7 @@ class DrawingWorker:
             failures: list[str] = json.loads(answer)
             return failures
         self._finalizer.detach()
-        _stop(self.process, self.owner, grace=1.0)
+        stop_own_process(self.process, self.owner, grace=1.0)
         if time.monotonic() - self._sent >= self._seconds:
             return [f"the report worker drew nothing within {self._seconds:.0f} s and was stopped"]
         return [f"the report worker ended ({self._exit()})"]
@@ -87,21 +82,6 @@ class DrawingWorker:
         self._stderr.seek(0)
         lines = self._stderr.read().decode(errors="replace").strip().splitlines()
         return f"{how}: {lines[-1]}" if lines else how
-
-
-def _stop(process: subprocess.Popen[bytes], owner: int, grace: float) -> None:
-    """End the worker (kill it if it has not ended ``grace`` seconds after its stdin closed)."""
-    if owner != os.getpid():
-        return
-    assert process.stdin is not None and process.stdout is not None
-    with suppress(BrokenPipeError):
-        process.stdin.close()
-    try:
-        process.wait(timeout=grace)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
-    process.stdout.close()
 
 
 _current: DrawingWorker | None = None
