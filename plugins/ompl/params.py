@@ -28,11 +28,12 @@ class OmplParams:
     ``via_detour`` times as long as the straight motion would (a wrist turned
     over to reach above the start) is kept only where OMPL's path is no quicker.
     Free motions move each joint at up to ``transit_velocity_scale`` of its
-    URDF speed (faster, the simulator's drives cut the path's corners: at
-    full speed the KUKA's overshoot into the cups it stops beside), the
-    straight moves beside objects (approach, lift, lowering, retreat) at up to
-    ``velocity_scale`` of it and with the tool at most ``straight_speed`` m/s
-    (a fast hand that stops beside a cup overshoots into it); opening or closing the gripper takes
+    URDF speed (faster, the simulator's drives cut the path's corners: at full
+    speed the KUKA overshoots into the cups it stops beside, and Justin's hand
+    swept a cup it had just released), the straight moves beside objects
+    (approach, lift, lowering, retreat) at up to ``velocity_scale`` of it and
+    with the tool at most ``straight_speed`` m/s (a fast hand that stops beside
+    a cup overshoots into it); opening or closing the gripper takes
     ``gripper_time`` seconds.
     ``fixed_joints`` sets joints that are never planned (a torso), which
     otherwise rest at 0 clipped to their limits. Every motion keeps
