@@ -12,9 +12,11 @@ from tampkit_plugins.kde import build
 from tampkit_plugins.kde.labelling import Body, above, touching
 from tampkit_plugins.paper.common import paper_scene, parse_literals
 
-from tampkit import resources
+from tampkit import resources, testing
 from tampkit.components import ComponentContext, GeometryRequest, PredicateModel, StageStatus
+from tampkit.loading import scene_from_config
 from tampkit.model import Atom, GeometricState, Literal
+from tampkit.results import RunStatus
 
 
 @pytest.fixture(scope="module")
@@ -78,3 +80,17 @@ def test_a_goal_the_model_cannot_meet_fails_after_the_restart_budget(model: Pred
     result = BfgsOptimiser(BfgsParams(restarts=3)).solve(request)
     assert result.status is StageStatus.FAILED and result.failure is not None
     assert result.failure.reason == "no_geometry" and result.failure.details["restarts"] == 3
+
+
+def test_cups_put_on_the_crowded_tray_rest_on_it_where_the_raw_optimum_leaves_air_below() -> None:
+    base = ["+robot=kuka", "+scene=tray_f", "scene.cups=4", "seed=0", "motion=none", "simulator=none"]
+    scene = scene_from_config(OmegaConf.to_container(testing.compose(base).scene, resolve=True))
+    top = scene.initial["tray"].position[2] + scene.object("tray").size[2]
+    gaps = {}
+    for limit in (0.0, BfgsParams().settle_limit):
+        result = testing.run([*base, f"optimiser.params.settle_limit={limit}"], plugins={})
+        assert result.status is RunStatus.SOLVED and result.geometric_plan is not None
+        final = result.geometric_plan.steps[-1].state
+        gaps[limit] = [final[o.name].position[2] - top for o in scene.movable]
+    assert max(gaps[0.0]) > 2e-3
+    assert all(0.0 <= gap < 5e-4 for gap in gaps[BfgsParams().settle_limit])

@@ -5,7 +5,8 @@
 # patience: restarts after the first valid solution below target; evaluations: objective
 # evaluations per request over all its restarts, after which it ends as no_geometry so that the
 # driver moves on to another plan (a count, so the same seed gives the same plan however busy the
-# machine); time_limit: seconds per request, a safety net only.
+# machine); time_limit: seconds per request, a safety net only; settle_limit: how far (metres) a
+# placed cup that nests in no cup is then lowered onto what is beneath it, where the state holds.
 name: bfgs
 params:
   restarts: 30
@@ -20,3 +21,4 @@ params:
   mask_limit: 0.5
   penetration_weight: 1000000.0
   collision_margin: 0.002
+  settle_limit: 0.01

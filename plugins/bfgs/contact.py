@@ -24,6 +24,9 @@ IntArray = npt.NDArray[np.intp]
 NEST_SLACK = 0.003
 """How far (metres) a nested cup's axis may stray from the lower cup's: identical cups fit closely."""
 
+RESTING_GAP = 2e-4
+"""The gap (metres) below an object at which it counts as resting on what is beneath it."""
+
 
 @dataclass(frozen=True)
 class ContactPairs:
@@ -161,3 +164,26 @@ def collisions(
             if fcl.collide(bodies[i], bodies[j], fcl.CollisionRequest(), fcl.CollisionResult()) > 0:
                 found.append((objects[i].name, objects[j].name))
     return found
+
+
+def drop_onto_support(objects: Sequence[WorldObject], poses: Sequence[Pose], index: int, limit: float) -> float:
+    """How far object ``index`` can be lowered, at most ``limit`` metres, until it rests on
+    the objects beneath it (those whose top is below its bottom): steps as long as the
+    FCL distance to the nearest of them, which no vertical step can pass."""
+    import fcl
+
+    bottom = poses[index].position[2]
+    beneath = [
+        _fcl_object(o, p, 0.0)
+        for k, (o, p) in enumerate(zip(objects, poses, strict=True))
+        if k != index and p.position[2] + o.size[2] <= bottom + RESTING_GAP
+    ]
+    x, y, z = poses[index].position
+    drop = 0.0
+    while beneath and drop < limit:
+        body = _fcl_object(objects[index], Pose((x, y, z - drop), poses[index].orientation), 0.0)
+        gap = min(fcl.distance(body, other, fcl.DistanceRequest(), fcl.DistanceResult()) for other in beneath)
+        if gap < RESTING_GAP:
+            break
+        drop = min(limit, drop + gap)
+    return drop

@@ -13,13 +13,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 import numpy.typing as npt
 from scipy.optimize import minimize
-from tampkit_plugins.bfgs.contact import ContactPairs, collisions
+from tampkit_plugins.bfgs.contact import ContactPairs, collisions, drop_onto_support
 from tampkit_plugins.bfgs.objective import Evaluation, LiteralGroup, Objective, constant_features
 from tampkit_plugins.bfgs.params import BfgsParams
 
@@ -137,6 +137,7 @@ class BfgsOptimiser:
             if best is not None and math.exp(best.evaluation.log_probability) >= self.params.target:
                 break
         if best is not None:
+            best = setup.settled(best)
             poses = setup.objective.poses(best.variables)
             return GeometryResult(StageStatus.OK, poses=poses, probability=math.exp(best.evaluation.log_probability))
         details: dict[str, object] = {
@@ -337,6 +338,29 @@ class _Setup:
                 spread = rng.uniform(-0.5, 0.5, size=(len(picked), 3)) * size * (1, 1, 0)
                 candidates[picked] = base + spread + (0, 0, size[2])
         return candidates
+
+    def settled(self, candidate: _Candidate) -> _Candidate:
+        """``candidate`` with every placed object that nests in no cup and holds none lowered,
+        lowest first, onto what lies beneath it (by at most ``settle_limit``), if the state
+        still holds there; the learned ``touching`` accepts a few millimetres of air, through
+        which the object would drop when the robot lets go of it."""
+        limit = self.params.settle_limit
+        in_nests = {k for pair in self.nested for k in pair}
+        positions = self.objective.positions(candidate.variables)
+        resting = [i for i in self.placed if i not in in_nests]
+        if limit <= 0 or not resting:
+            return candidate
+        poses = list(self.poses)
+        for i in self.placed:
+            poses[i] = replace(self.poses[i], position=tuple(positions[i]))
+        for i in sorted(resting, key=lambda k: positions[k, 2]):
+            drop = drop_onto_support(self.objects, poses, i, limit)
+            positions[i, 2] -= drop
+            poses[i] = replace(poses[i], position=tuple(positions[i]))
+        if np.array_equal(positions, self.objective.positions(candidate.variables)):
+            return candidate
+        lowered = self.judge(self.objective.variables({i: positions[i] for i in self.placed}))
+        return lowered if lowered.valid else candidate
 
     def judge(self, variables: FloatArray) -> _Candidate:
         """Check a BFGS result: literals at the model's threshold, FCL collisions, masks."""

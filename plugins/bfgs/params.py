@@ -27,6 +27,10 @@ class BfgsParams:
     keeps failing gives way to the next plan quickly, after the same work
     (and so with the same outcome) however busy the machine. ``time_limit``
     caps one request's seconds (besides the run's deadline) as a safety net.
+    The solution's placed objects that nest in no cup and hold none are then
+    lowered onto what lies beneath them, by at most ``settle_limit`` metres,
+    where the state still holds there (the learned ``touching`` accepts a few
+    millimetres of air, through which a released object drops; 0: never).
     """
 
     restarts: int = 30
@@ -41,3 +45,4 @@ class BfgsParams:
     mask_limit: float = 0.5
     penetration_weight: float = 1.0e5
     collision_margin: float = 0.002
+    settle_limit: float = 0.01
