@@ -346,21 +346,26 @@ class _Setup:
         which the object would drop when the robot lets go of it."""
         limit = self.params.settle_limit
         in_nests = {k for pair in self.nested for k in pair}
-        positions = self.objective.positions(candidate.variables)
         resting = [i for i in self.placed if i not in in_nests]
         if limit <= 0 or not resting:
             return candidate
-        poses = list(self.poses)
-        for i in self.placed:
-            poses[i] = replace(self.poses[i], position=tuple(positions[i]))
-        for i in sorted(resting, key=lambda k: positions[k, 2]):
+        poses = self._scene_poses(candidate.variables)
+        lowered = False
+        for i in sorted(resting, key=lambda k: poses[k].position[2]):
             drop = drop_onto_support(self.objects, poses, i, limit)
-            positions[i, 2] -= drop
-            poses[i] = replace(poses[i], position=tuple(positions[i]))
-        if np.array_equal(positions, self.objective.positions(candidate.variables)):
+            if drop > 0:
+                x, y, z = poses[i].position
+                poses[i] = replace(poses[i], position=(x, y, z - drop))
+                lowered = True
+        if not lowered:
             return candidate
-        lowered = self.judge(self.objective.variables({i: positions[i] for i in self.placed}))
-        return lowered if lowered.valid else candidate
+        settled = self.judge(self.objective.variables({i: np.array(poses[i].position) for i in self.placed}))
+        return settled if settled.valid else candidate
+
+    def _scene_poses(self, variables: FloatArray) -> list[Pose]:
+        """Every object's pose, the placed ones at ``variables``."""
+        placed = self.objective.poses(variables)
+        return [placed.get(o.name, pose) for o, pose in zip(self.objects, self.poses, strict=True)]
 
     def judge(self, variables: FloatArray) -> _Candidate:
         """Check a BFGS result: literals at the model's threshold, FCL collisions, masks."""
@@ -372,8 +377,7 @@ class _Setup:
             if (p < threshold if lit.positive else p <= 1.0 - threshold)
         )
         masked = tuple(lit for lit, value in evaluation.mask_values.items() if value > self.params.mask_limit)
-        placed_poses = self.objective.poses(variables)
-        poses = [placed_poses.get(o.name, pose) for o, pose in zip(self.objects, self.poses, strict=True)]
+        poses = self._scene_poses(variables)
         colliding = collisions(self.objects, poses, self.placed, set(self.nested), self.params.collision_margin)
         return _Candidate(variables, evaluation, violated, tuple(colliding), masked)
 

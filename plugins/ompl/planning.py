@@ -13,6 +13,7 @@ passes cost many times the solve and depend on the machine's speed.
 from __future__ import annotations
 
 import itertools
+import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
@@ -98,24 +99,22 @@ class JointSpacePlanner:
         (:func:`duration` at the joints' ``speed``). Otherwise OMPL plans, its path is
         shortened for at most ``simplify_time`` seconds, and the quicker of it and the
         quickest free via path is returned."""
-        import time
-
         started = time.perf_counter()
         if checker.motion_valid(start, goal, resolution):
             return PathResult(np.array([start, goal]), "direct", time.perf_counter() - started)
         longest = detour * duration(np.array([start, goal]), speed)
         best_via: FloatArray | None = None
+        best_via_time = np.inf
         for waypoints in vias():
             path = np.array([start, *waypoints, goal])
             if all(checker.motion_valid(a, b, resolution) for a, b in itertools.pairwise(path)):
-                if duration(path, speed) <= longest:
+                taken = duration(path, speed)
+                if taken <= longest:
                     return PathResult(path, "via", time.perf_counter() - started)
-                if best_via is None or duration(path, speed) < duration(best_via, speed):
-                    best_via = path
+                if taken < best_via_time:
+                    best_via, best_via_time = path, taken
         planned = self._planned(checker, start, goal, time_limit, simplify_time, resolution)
-        if best_via is not None and (
-            planned.path is None or duration(best_via, speed) <= duration(planned.path, speed)
-        ):
+        if best_via is not None and (planned.path is None or best_via_time <= duration(planned.path, speed)):
             return PathResult(best_via, "via", time.perf_counter() - started)
         return PathResult(planned.path, planned.status, time.perf_counter() - started)
 
@@ -129,8 +128,6 @@ class JointSpacePlanner:
         resolution: float,
     ) -> PathResult:
         """OMPL's path from ``start`` to ``goal``, shortened (or ``None`` with OMPL's status)."""
-        import time
-
         from ompl import base as ob
         from ompl import geometric as og
 
@@ -217,8 +214,6 @@ def shortcut(
     """``path`` shortened: vertices dropped where a free straight segment passes them, then up
     to ``attempts`` straight shortcuts between two random points of the path, each kept where
     it is free; no new attempt after the ``time.perf_counter()`` value ``until``."""
-    import time
-
     path = _drop_vertices(checker, path, resolution)
     for _ in range(attempts):
         if len(path) < 3 or time.perf_counter() > until:

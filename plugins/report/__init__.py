@@ -12,8 +12,9 @@ section asks (``output.pictures``, ``output.animation``):
 The pictures are drawn by the report worker
 (:mod:`tampkit_plugins.report.client`), which imports matplotlib while the
 run's components are built and it plans, and the animation here meanwhile;
-the run's end waits for the files. What fails is one warning line on standard error; the run's
-``result.json`` is written before, whatever happens here.
+the run's end waits for the files. What fails is one warning line on
+standard error; the run's ``result.json`` is written before, whatever
+happens here.
 """
 
 from __future__ import annotations

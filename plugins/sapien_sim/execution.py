@@ -239,13 +239,15 @@ class Execution:
                 gap=gap,
             )
         start, drive = self.time, control.drive(profile)
-        end, target = start + profile.duration, profile.end[arm_joints]
+        finish, target = start + profile.duration, profile.end[arm_joints]
         converged = self.params.joint_tolerance * HOLD_UNTIL_WITHIN
         failure = self._advance(
             profile.duration + self.params.hold_seconds,
             rules,
             lambda end: drive(end - start),
-            until=lambda: self.time >= end and bool(np.all(np.abs(control.positions(arm_names) - target) < converged)),
+            until=lambda: (
+                self.time >= finish and bool(np.all(np.abs(control.positions(arm_names) - target) < converged))
+            ),
             breaks=[start + t for t in profile.times],
         )
         if failure is not None:
