@@ -27,9 +27,8 @@ from omegaconf import OmegaConf
 from tampkit_plugins.bfgs import build as build_optimiser
 from tampkit_plugins.kde import build as build_model
 
-from tampkit import resources
+from tampkit import resources, testing
 from tampkit.components import ComponentContext, GeometryOptimiser, GeometryRequest, PredicateModel, StageStatus
-from tampkit.loading import scene_from_config
 from tampkit.mapping import literals_for
 from tampkit.model import Atom, GeometricState, Scene, SymbolicState
 
@@ -38,22 +37,6 @@ TRAYS = ("tray_a", "tray_b", "tray_c", "tray_d", "tray_e", "tray_f")
 TARGETS = {"one_cup_median_s": 0.04, "four_cups_tray_f_median_s": 10.0}
 TIME_LIMITED = {"evaluations": 10**9, "time_limit": 3.0}
 """The earlier settings: no evaluation budget, three seconds per request."""
-
-
-def _scene(name: str, cups: int) -> Scene:
-    """A bundled scene (its ``defaults`` merged in) with its first ``cups`` cups."""
-    config = OmegaConf.load(resources.config_dir() / "scene" / f"{name}.yaml")
-    for base in config.pop("defaults", []):
-        if base != "_self_":
-            config = OmegaConf.merge(OmegaConf.load(resources.config_dir() / "scene" / f"{base}.yaml"), config)
-    node: dict[str, Any] = OmegaConf.to_container(config, resolve=True)  # type: ignore[assignment]
-    for spec in node["objects"].values():
-        spec.setdefault("shape", "box")
-        spec.setdefault("movable", False)
-        spec.setdefault("properties", [])
-        spec["pose"] = {"orientation": [1.0, 0.0, 0.0, 0.0], **spec["pose"]}
-    node["cups"] = cups
-    return scene_from_config(node)
 
 
 def _requests(scene: Scene, model: PredicateModel) -> list[GeometryRequest]:
@@ -89,11 +72,12 @@ def _time_case(requests: list[GeometryRequest], optimisers: dict[str, GeometryOp
 
 
 def main() -> None:
+    """Time every case with both budgets and print the figures, the last line as JSON."""
     params = OmegaConf.to_container(OmegaConf.load(resources.config_dir() / "predicates" / "kde.yaml").params)
     bfgs_params: dict[str, Any] = OmegaConf.to_container(  # type: ignore[assignment]
         OmegaConf.load(resources.config_dir() / "optimiser" / "bfgs.yaml").params
     )
-    first = _scene("tray_a", 1)
+    first = testing.scene(["+scene=tray_a", "scene.cups=1"])
     model = build_model(ComponentContext(params=params, scene=first, robot=None, seed=0))  # type: ignore[arg-type]
     optimisers = {
         name: build_optimiser(ComponentContext(params=settings, scene=first, robot=None, seed=0))  # type: ignore[arg-type]
@@ -102,10 +86,15 @@ def main() -> None:
     for optimiser in optimisers.values():
         optimiser.solve(GeometryRequest(first, model, (), first.initial, ()))
     figures: dict[str, object] = {
-        f"one_cup_{tray}": _time_case(_requests(_scene(tray, 1), model), optimisers) for tray in TRAYS
+        f"one_cup_{tray}": _time_case(_requests(testing.scene([f"+scene={tray}", "scene.cups=1"]), model), optimisers)
+        for tray in TRAYS
     }
-    figures["four_cups_tray_f"] = _time_case(_requests(_scene("tray_f", 4), model), optimisers)
-    figures["four_cups_tray_d_no_room"] = _time_case(_requests(_scene("tray_d", 4), model), optimisers)
+    figures["four_cups_tray_f"] = _time_case(
+        _requests(testing.scene(["+scene=tray_f", "scene.cups=4"]), model), optimisers
+    )
+    figures["four_cups_tray_d_no_room"] = _time_case(
+        _requests(testing.scene(["+scene=tray_d", "scene.cups=4"]), model), optimisers
+    )
     for case, numbers in figures.items():
         print(f"{case}: {numbers}")
     figures["targets"] = TARGETS

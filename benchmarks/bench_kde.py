@@ -38,6 +38,7 @@ TARGETS = {"single_with_gradient_us": 60.0, "batch_per_second": 100_000.0, "spee
 
 
 def main() -> None:
+    """Time the classifier against scikit-learn and print the figures, the last line as JSON."""
     params = OmegaConf.to_container(OmegaConf.load(resources.config_dir() / "predicates" / "kde.yaml").params)
     empty = Scene("bench", (), GeometricState({}), "(and)")
     model = build(ComponentContext(params=params, scene=empty, robot=None, seed=0))  # type: ignore[arg-type]

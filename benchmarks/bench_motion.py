@@ -86,6 +86,7 @@ class NaiveChecker:
         ]
 
     def valid(self, q: np.ndarray) -> bool:
+        """Whether ``q`` is within the limits and collision-free, one FCL call per pair."""
         if not self.kinematics.within_limits(q)[0]:
             return False
         frames = self.kinematics.forward(q)[0]
@@ -105,6 +106,7 @@ class NaiveChecker:
 
 
 def validity_rates(samples: int = 20000) -> dict[str, float]:
+    """Configurations checked per second by the planner's checker and by the one-pair-at-a-time baseline."""
     scene, robot = load("tray_a")
     planner = build(ComponentContext(asdict(OmplParams()), scene, robot, 0))
     arm = planner.arms[0]
@@ -243,6 +245,7 @@ def robot_figures(robot_name: str) -> dict[str, object]:
 
 
 def main() -> None:
+    """Time the motion planner's cases and print the figures, the last line as JSON."""
     figures: dict[str, object] = {"build_s": {name: build_seconds(name) for name in ("kuka", "justin")}}
     figures["validity"] = validity_rates()
     for robot_name in ("kuka", "justin"):

@@ -5,14 +5,17 @@ Fast Downward, BFGS geometry, OMPL motion, SAPIEN simulation) in this process,
 as ``tampkit +robot=ROBOT +scene=tray_X scene.cups=N`` would, and prints our
 total time (the run's ``times.total``: interpreter start-up, config
 composition and component set-up excluded) beside the paper's Table 3 time and
-the ratio, the ratio for planning alone (our total less the SAPIEN physics
+the ratio (each scenario run ``--repeats`` times; the run of median total time is
+reported, with the spread, since a single run on a shared machine can be slowed
+by a hiccup of the machine), the ratio for planning alone (our total less the SAPIEN physics
 check, which the paper's system did not have: its total is symbolic planning,
 geometry and path planning), and the time with composition and set-up included. It then times
 whole ``tampkit`` processes for tray A with one cup
 (the figure to set beside PDDLStream's 1.0 to 1.4 s for its one-object Kuka
 kitchen problem on this kind of machine). The last line is JSON.
 
-    python benchmarks/bench_pipeline.py [--robot kuka] [--trays a,b,c,d,e,f] [--cups 1,2,3,4] [--processes 3]
+    python benchmarks/bench_pipeline.py [--robot kuka] [--trays a,b,c,d,e,f] [--cups 1,2,3,4]
+        [--repeats 3] [--processes 3]
 """
 
 from __future__ import annotations
@@ -30,6 +33,9 @@ from tampkit import testing
 from tampkit.sweep import outcome, paper_time
 
 TARGET_SPEEDUP = 30.0
+
+CONSOLE_SCRIPT = "import tampkit.cli as cli; getattr(cli, 'console_main', cli.main)()"
+"""What the ``tampkit`` script runs (older checkouts have only ``main``)."""
 
 
 def scenario(robot: str, tray: str, cups: int, seed: int) -> dict[str, object]:
@@ -62,6 +68,16 @@ def scenario(robot: str, tray: str, cups: int, seed: int) -> dict[str, object]:
     }
 
 
+def repeated(robot: str, tray: str, cups: int, seed: int, repeats: int) -> dict[str, object]:
+    """The run of median total time out of ``repeats`` runs of one scenario, with every run's
+    total and the outcomes seen (one: the same seed gives the same plan in every run)."""
+    runs = sorted((scenario(robot, tray, cups, seed) for _ in range(repeats)), key=lambda r: r["times"]["total"])
+    median = dict(runs[(len(runs) - 1) // 2])
+    median["totals_s"] = [r["times"]["total"] for r in runs]
+    median["outcomes"] = sorted({str(r["outcome"]) for r in runs})
+    return median
+
+
 def whole_process(robot: str, repeats: int) -> list[float]:
     """Wall-clock seconds of complete ``tampkit`` processes for tray A with one cup."""
     seconds = []
@@ -72,7 +88,7 @@ def whole_process(robot: str, repeats: int) -> list[float]:
                 [
                     sys.executable,
                     "-c",
-                    "from tampkit.cli import main; main()",
+                    CONSOLE_SCRIPT,
                     f"+robot={robot}",
                     "+scene=tray_a",
                     "scene.cups=1",
@@ -88,23 +104,30 @@ def whole_process(robot: str, repeats: int) -> list[float]:
 
 
 def main() -> None:
+    """Run the scenarios, print each one's ratio to the paper, then the whole-process time; the last line as JSON."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robot", default="kuka")
     parser.add_argument("--trays", default="a,b,c,d,e,f")
     parser.add_argument("--cups", default="1,2,3,4")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--repeats", type=int, default=3, help="runs per scenario (the median is reported)")
     parser.add_argument("--processes", type=int, default=3, help="whole-process repetitions")
     args = parser.parse_args()
+    if args.repeats < 1:
+        parser.error("--repeats must be 1 or more")
 
     rows = []
     for tray in args.trays.split(","):
         for cups in (int(c) for c in args.cups.split(",")):
-            row = scenario(args.robot, tray, cups, args.seed)
+            row = repeated(args.robot, tray, cups, args.seed, args.repeats)
             rows.append(row)
+            totals = row["totals_s"]
+            outcomes = "/".join(row["outcomes"])
             print(
-                f"tray {row['tray']} {cups} cups: {row['status']:8} {row['outcome']:10} "
+                f"tray {row['tray']} {cups} cups: {row['status']:8} {outcomes:10} "
                 f"bt {row['geometric_backtracks']}/{row['symbolic_backtracks']} "
-                f"{row['times']['total']:7.2f} s (paper {row['paper_total_s']:7.2f} s, x{row['speedup']}, "
+                f"{row['times']['total']:7.2f} s [{totals[0]:.2f}-{totals[-1]:.2f}] "
+                f"(paper {row['paper_total_s']:7.2f} s, x{row['speedup']}, "
                 f"planning alone x{row['planning_speedup']}; "
                 f"{row['with_setup_s']:.2f} s with config and set-up)",
                 flush=True,

@@ -161,6 +161,7 @@ def plans() -> dict[str, tuple]:
 
 
 def main() -> None:
+    """Time the physics check of each case and print the figures, the last line as JSON."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3, help="runs per setting (the median is reported)")
     args = parser.parse_args()

@@ -31,6 +31,9 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+CONSOLE_SCRIPT = "import tampkit.cli as cli; getattr(cli, 'console_main', cli.main)()"
+"""What the ``tampkit`` script runs (older checkouts have only ``main``)."""
+
 PACKAGES = {"tampkit": "tampkit", "tampkit_conf": "conf", "tampkit_robots": "robots", "tampkit_plugins": "plugins"}
 """Each importable package and the checkout directory it is installed from (see pyproject.toml)."""
 
@@ -85,7 +88,7 @@ def run_once(
     python_path: Path, cache: Path, robot: str, outputs: tuple[str, ...], workdir: Path
 ) -> tuple[float, float, float]:
     """Wall seconds, CPU seconds and the run's ``times.total`` of one whole process."""
-    command = [sys.executable, "-c", "from tampkit.cli import main; main()", f"+robot={robot}", "+scene=tray_a"]
+    command = [sys.executable, "-c", CONSOLE_SCRIPT, f"+robot={robot}", "+scene=tray_a"]
     command += ["scene.cups=1", *outputs, f"hydra.run.dir={workdir}"]
     env = {**os.environ, "PYTHONPATH": str(python_path), "TAMPKIT_CACHE_DIR": str(cache)}
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -101,6 +104,7 @@ def run_once(
 
 
 def main() -> None:
+    """Time whole processes of each variant, alternating, and print their medians, the last line as JSON."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5, help="processes per variant")
     parser.add_argument(

@@ -20,6 +20,7 @@ budget:
 
 hydra:
   job:
+    name: tampkit  # the log file (tampkit.log) and --help say tampkit, not the module's name
     chdir: false
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}

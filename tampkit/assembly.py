@@ -7,10 +7,11 @@ from collections.abc import Mapping
 from typing import Any
 
 from omegaconf import OmegaConf
-from omegaconf.errors import OmegaConfBaseException
+from omegaconf.errors import OmegaConfBaseException, ValidationError
 
 from tampkit.components import COMPONENT_PROTOCOLS, ComponentContext, ComponentKind
 from tampkit.errors import InputError
+from tampkit.plugins import PluginLoadError
 from tampkit.registry import ComponentRegistry, ComponentSpec, UnknownComponentError
 
 DISABLED = "none"
@@ -32,6 +33,8 @@ def checked_params(spec: ComponentSpec, params: Mapping[str, Any]) -> dict[str, 
         return {}
     try:
         merged = OmegaConf.merge(OmegaConf.structured(spec.params), dict(params))
+    except ValidationError as error:  # a known key with a value of the wrong type
+        raise InputError(f"{prefix}.{error.full_key}: {str(error).splitlines()[0]}") from None
     except OmegaConfBaseException as error:
         known = ", ".join(f.name for f in dataclasses.fields(spec.params))
         first_line = str(error).splitlines()[0]
@@ -45,7 +48,9 @@ def build_component(
     registry: ComponentRegistry, kind: ComponentKind, name: str, params: Mapping[str, Any], context: ComponentContext
 ) -> object | None:
     """The component ``name`` of ``kind`` built for this run, or ``None`` when
-    an optional stage is disabled with the name ``none``."""
+    an optional stage is disabled with the name ``none``. Raises
+    :class:`InputError` for a name no plugin registered and
+    :class:`PluginLoadError` when the plugin builds what is not a ``kind``."""
     if kind in OPTIONAL_KINDS and name == DISABLED:
         return None
     try:
@@ -55,7 +60,7 @@ def build_component(
     component = spec.factory(dataclasses.replace(context, params=checked_params(spec, params)))
     protocol = COMPONENT_PROTOCOLS[kind]
     if not isinstance(component, protocol):
-        raise TypeError(
+        raise PluginLoadError(
             f"{kind.value} {name!r} from plugin {spec.plugin!r} built a {type(component).__name__}, "
             f"which lacks the methods of {protocol.__name__}"
         )

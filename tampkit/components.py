@@ -19,6 +19,7 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 import numpy.typing as npt
 
+from tampkit.features import PAIR_SIZE, UNARY_SIZE
 from tampkit.model import (
     Failure,
     GeometricPlan,
@@ -155,7 +156,7 @@ class PredicateSignature:
     @property
     def feature_size(self) -> int:
         """17 for a pair of objects (Eq. 2 of the paper), 10 for one (Eq. 3)."""
-        return 17 if self.arity == 2 else 10
+        return PAIR_SIZE if self.arity == 2 else UNARY_SIZE
 
 
 @dataclass(frozen=True)
@@ -283,6 +284,23 @@ class ObjectTrack:
     poses: tuple[Pose, ...]
 
 
+@dataclass(frozen=True, eq=False)
+class RobotTrack:
+    """The robot over simulated time, enough to draw it as a stick figure.
+
+    ``times`` are the robot's own samples (a simulator may sample it less
+    often than the objects). ``links`` names the robot's links (the URDF's),
+    every parent before its children; ``parents[i]`` is the index in
+    ``links`` of link ``i``'s parent (``-1`` for the root);
+    ``positions[t, i]`` is the world position (x, y, z) of link ``i``'s frame
+    at ``times[t]``, an array of shape ``(len(times), len(links), 3)``."""
+
+    times: tuple[float, ...]
+    links: tuple[str, ...]
+    parents: tuple[int, ...]
+    positions: FloatArray
+
+
 @dataclass(frozen=True)
 class SimulationRequest:
     """Asks to execute ``plan`` (with its trajectories) in physics."""
@@ -294,12 +312,16 @@ class SimulationRequest:
 @dataclass(frozen=True)
 class SimulationResult:
     """The simulated poses after each step (one state per step), the track of
-    every object, or why the execution failed."""
+    every object and of the robot (``None`` when the plan ran without it), the
+    simulated time at which each executed step began (``step_starts[i]`` for
+    step ``i + 1``), or why the execution failed."""
 
     status: StageStatus
     states: tuple[GeometricState, ...] | None = None
     tracks: Mapping[str, ObjectTrack] = field(default_factory=dict)
     failure: Failure | None = None
+    robot_track: RobotTrack | None = None
+    step_starts: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         _check_outcome(self.status, self.failure, self.states)

@@ -29,12 +29,8 @@ UNARY_SIZE = 10
 SIZE_A = slice(0, 3)
 SIZE_B = slice(3, 6)
 TRANSLATION = slice(6, 9)
-ROTATION_A = slice(9, 13)
-ROTATION_B = slice(13, 17)
 
-UNARY_SIZE_SLICE = slice(0, 3)
 UNARY_POSITION = slice(3, 6)
-UNARY_ROTATION = slice(6, 10)
 
 
 def canonical_quaternions(quaternions: FloatArray) -> FloatArray:

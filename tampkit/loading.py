@@ -7,9 +7,20 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from omegaconf import MISSING
+
 from tampkit import resources
 from tampkit.errors import InputError
-from tampkit.model import Atom, GeometricState, Pose, Primitive, PrimitiveKind, Scene, SymbolicState, WorldObject
+from tampkit.model import (
+    Atom,
+    GeometricState,
+    Pose,
+    Primitive,
+    PrimitiveKind,
+    Scene,
+    SymbolicState,
+    WorldObject,
+)
 from tampkit.robot import ArmSpec, RobotSpec
 
 
@@ -41,15 +52,27 @@ def _atom(text: str, where: str) -> Atom:
         raise InputError(f"{where}: {error}") from error
 
 
+def _check_cups(wanted: int, scene: str, available: int) -> None:
+    """Refuse a ``scene.cups`` outside 1 to the scene's number of cups, stating the range."""
+    if available == 0:
+        raise InputError(f"scene.cups={wanted}: scene {scene!r} has no cups")
+    if not 1 <= wanted <= available:
+        cups = "1 cup; choose 1" if available == 1 else f"{available} cups; choose 1 to {available}"
+        raise InputError(f"scene.cups={wanted}: scene {scene!r} has {cups}")
+
+
 def scene_from_config(node: Mapping[str, Any]) -> Scene:
     """A :class:`Scene` from a ``scene`` config node (keeping the first
     ``cups`` cups when ``cups`` is set)."""
+    for key in ("name", "goal"):
+        if node.get(key) in (None, "", MISSING):
+            raise InputError(f"scene.{key}: missing: a scene names itself and its goal (see docs/scenes.md)")
     name = node["name"]
     objects_node = node["objects"]
     cups_wanted = node.get("cups")
     cup_names = [n for n, o in objects_node.items() if o["type"] == "cup"]
-    if cups_wanted is not None and not 0 <= cups_wanted <= len(cup_names):
-        raise InputError(f"scene.cups={cups_wanted}: scene {name!r} has {len(cup_names)} cups")
+    if cups_wanted is not None:
+        _check_cups(cups_wanted, name, len(cup_names))
     dropped = set(cup_names[cups_wanted:]) if cups_wanted is not None else set()
     objects, poses = [], {}
     for object_name, spec in objects_node.items():

@@ -61,6 +61,7 @@ class Pose:
         object.__setattr__(self, "orientation", tuple(v / norm for v in orientation))
 
     def to_dict(self) -> dict[str, list[float]]:
+        """The pose as JSON: ``position`` and ``orientation`` lists."""
         return {"position": list(self.position), "orientation": list(self.orientation)}
 
 
@@ -94,7 +95,11 @@ class WorldObject:
         if len(size) != 3 or not all(math.isfinite(v) and v > 0 for v in size):
             raise ValueError(f"object {self.name!r}: size must be three positive lengths, got {self.size}")
         object.__setattr__(self, "size", size)
-        object.__setattr__(self, "shape", Shape(self.shape))
+        try:
+            shape = Shape(self.shape)
+        except ValueError:
+            raise ValueError(f"shape={self.shape!r}: choose one of {', '.join(s.value for s in Shape)}") from None
+        object.__setattr__(self, "shape", shape)
         object.__setattr__(self, "properties", tuple(self.properties))
 
 
@@ -120,6 +125,7 @@ class GeometricState:
         return GeometricState({**self.poses, **poses})
 
     def to_dict(self) -> dict[str, dict[str, list[float]]]:
+        """Every object's pose as JSON, by name."""
         return {name: pose.to_dict() for name, pose in sorted(self.poses.items())}
 
 
@@ -146,6 +152,7 @@ class Scene:
             raise ValueError(f"scene {self.name!r}: objects without an initial pose: {missing}")
 
     def object(self, name: str) -> WorldObject:
+        """The object called ``name``; raises ``KeyError`` if the scene has none."""
         for obj in self.objects:
             if obj.name == name:
                 return obj
@@ -153,6 +160,7 @@ class Scene:
 
     @property
     def movable(self) -> tuple[WorldObject, ...]:
+        """The objects the robot may move, in the scene's order."""
         return tuple(o for o in self.objects if o.movable)
 
 
@@ -203,6 +211,7 @@ class SymbolicState:
 
     @classmethod
     def of(cls, atoms: Iterable[Atom | str]) -> SymbolicState:
+        """The state of ``atoms``, each an :class:`Atom` or its text (``(above cup1 tray)``)."""
         return cls(frozenset(a if isinstance(a, Atom) else Atom.parse(a) for a in atoms))
 
     def restricted_to(self, predicates: Iterable[str]) -> SymbolicState:
@@ -211,6 +220,7 @@ class SymbolicState:
         return SymbolicState(frozenset(a for a in self.atoms if a.predicate in keep))
 
     def to_list(self) -> list[str]:
+        """The atoms as sorted text, for JSON."""
         return [str(a) for a in self]
 
 
@@ -284,6 +294,7 @@ class Trajectory:
             raise ValueError("every waypoint needs one value per joint")
 
     def to_dict(self) -> dict[str, Any]:
+        """The trajectory as JSON: joint names, waypoints and times."""
         return {
             "joints": list(self.joint_names),
             "waypoints": [list(w) for w in self.waypoints],
@@ -304,6 +315,7 @@ class GeometricStep:
     trajectory: Trajectory | None = None
 
     def to_dict(self) -> dict[str, Any]:
+        """The step as JSON: its action, the poses after it, and its grasp and trajectory when planned."""
         return {
             "action": str(self.action),
             "primitive": self.primitive.kind.value,
@@ -323,6 +335,7 @@ class GeometricPlan:
     steps: tuple[GeometricStep, ...]
 
     def with_steps(self, steps: Iterable[GeometricStep]) -> GeometricPlan:
+        """The same plan with ``steps`` in place of its own (the motion planner's filled-in steps)."""
         return replace(self, steps=tuple(steps))
 
 
@@ -356,6 +369,7 @@ class Failure:
     __reduce__ = _reduce_with_dicts
 
     def to_dict(self) -> dict[str, Any]:
+        """The failure as JSON: stage, reason, message and details."""
         return {
             "stage": self.stage.value,
             "reason": self.reason,

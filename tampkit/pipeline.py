@@ -19,6 +19,7 @@ from tampkit.components import (
     MotionRequest,
     PredicateModel,
     SimulationRequest,
+    SimulationResult,
     Simulator,
     StageStatus,
     SymbolicPlanner,
@@ -39,10 +40,21 @@ from tampkit.timing import Deadline, StageClock
 class Observers(Protocol):
     """Who is told about the run as it goes (the plugin host, in practice)."""
 
-    def on_run_start(self, run: RunInfo) -> None: ...
-    def on_stage_end(self, report: StageReport) -> None: ...
-    def on_backtrack(self, event: BacktrackEvent) -> None: ...
-    def on_run_end(self, result: RunResult, output_dir: Path | None) -> None: ...
+    def on_run_start(self, run: RunInfo) -> None:
+        """The run is about to start."""
+        ...
+
+    def on_stage_end(self, report: StageReport) -> None:
+        """A stage has ended, well or not."""
+        ...
+
+    def on_backtrack(self, event: BacktrackEvent) -> None:
+        """The driver backtracks."""
+        ...
+
+    def on_run_end(self, result: RunResult, output_dir: Path | None) -> None:
+        """The run has ended with ``result``."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -60,11 +72,11 @@ class Components:
 
 @dataclass(frozen=True)
 class Limits:
-    """Backtracking limits and the run's time budget."""
+    """Backtracking limits and the run's time budget (the config's ``backtrack`` and ``budget``)."""
 
-    geometric_backtracks: int = 3
-    symbolic_backtracks: int = 4
-    seconds: float = 600.0
+    geometric_backtracks: int
+    symbolic_backtracks: int
+    seconds: float
 
 
 class _StageCrash(Exception):
@@ -131,6 +143,7 @@ class Driver:
         self._backtracks = {BacktrackKind.GEOMETRIC: 0, BacktrackKind.SYMBOLIC: 0}
         self._symbolic_plan: SymbolicPlan | None = None
         self._geometric_plan: GeometricPlan | None = None
+        self._checked: SimulationResult | None = None
 
     def run(self) -> RunResult:
         """Plan until solved, out of plans or backtracks, or out of time."""
@@ -175,6 +188,7 @@ class Driver:
             failures=tuple(self._failures),
             components=self.components.names,
             object_types={o.name: o.type for o in self.scene.objects},
+            simulation=self._checked if status is RunStatus.SOLVED else None,
         )
 
     # --- the algorithm -------------------------------------------------------------
@@ -279,7 +293,9 @@ class Driver:
         result = self._stage(Stage.SIMULATION, lambda: simulator.simulate(request))
         if result.status is not StageStatus.OK or result.states is None:
             return result.status, result.failure
-        return self._check_simulated_states(plan, result.states)
+        checked = self._check_simulated_states(plan, result.states)
+        self._checked = result if checked[0] is StageStatus.OK else None
+        return checked
 
     def _check_simulated_states(
         self, plan: SymbolicPlan, states: tuple[GeometricState, ...]

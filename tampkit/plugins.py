@@ -31,11 +31,15 @@ from tampkit.run_context import RunInfo
 ENTRY_POINT_GROUP = "tampkit"
 ONLY_VARIABLE = "TAMPKIT_PLUGINS"
 DISABLE_VARIABLE = "TAMPKIT_DISABLE_PLUGINS"
+NO_PLUGINS = "none"
+"""``TAMPKIT_PLUGINS=none`` loads no entry-point plugin (only ``TAMPKIT_PLUGIN_MODULES``)."""
 MODULES_VARIABLE = "TAMPKIT_PLUGIN_MODULES"
 
 
 class PluginLoadError(RuntimeError):
-    """A plugin could not be imported or declares a hook tampkit does not have."""
+    """A plugin could not be imported, declares a hook tampkit does not have,
+    could not register its components, or built a component that lacks its
+    kind's methods."""
 
 
 @dataclass(frozen=True)
@@ -61,7 +65,13 @@ class PluginHost:
         self._distributions = distributions
         self.registry = ComponentRegistry()
         for impl in manager.hook.tampkit_register_components.get_hookimpls():
-            impl.function(registry=self.registry.registering_for(impl.plugin_name))
+            try:
+                impl.function(registry=self.registry.registering_for(impl.plugin_name))
+            except Exception as error:  # a plugin's own code: whatever it raises names the plugin
+                raise PluginLoadError(
+                    f"plugin {impl.plugin_name!r} could not register its components: {error}; "
+                    f"disable it with {DISABLE_VARIABLE}={impl.plugin_name}"
+                ) from error
 
     @classmethod
     def load(cls, extra_plugins: Iterable[tuple[str, object]] = ()) -> PluginHost:
@@ -70,8 +80,16 @@ class PluginHost:
         manager = pluggy.PluginManager(hookspecs.PROJECT_NAME)
         manager.add_hookspecs(hookspecs)
         only, disabled = _names_from(ONLY_VARIABLE), _names_from(DISABLE_VARIABLE) or set()
+        installed = entry_points(group=ENTRY_POINT_GROUP)
+        for variable, names in ((ONLY_VARIABLE, only or set()), (DISABLE_VARIABLE, disabled)):
+            unknown = sorted(names - set(installed.names) - {NO_PLUGINS})
+            if unknown:
+                raise PluginLoadError(
+                    f"{variable} names {', '.join(unknown)}, which no installed plugin is "
+                    f"(installed: {', '.join(sorted(installed.names))})"
+                )
         distributions: dict[str, str | None] = {}
-        for entry_point in entry_points(group=ENTRY_POINT_GROUP):
+        for entry_point in installed:
             if (only is not None and entry_point.name not in only) or entry_point.name in disabled:
                 continue
             if manager.has_plugin(entry_point.name):
@@ -112,16 +130,21 @@ class PluginHost:
         ]
 
     def on_setup(self, output_dir: Path | None, output: Mapping[str, Any]) -> None:
+        """Call every plugin's ``tampkit_on_setup``."""
         self._manager.hook.tampkit_on_setup(output_dir=output_dir, output=output)
 
     def on_run_start(self, run: RunInfo) -> None:
+        """Call every plugin's ``tampkit_on_run_start``."""
         self._manager.hook.tampkit_on_run_start(run=run)
 
     def on_stage_end(self, report: StageReport) -> None:
+        """Call every plugin's ``tampkit_on_stage_end``."""
         self._manager.hook.tampkit_on_stage_end(report=report)
 
     def on_backtrack(self, event: BacktrackEvent) -> None:
+        """Call every plugin's ``tampkit_on_backtrack``."""
         self._manager.hook.tampkit_on_backtrack(event=event)
 
     def on_run_end(self, result: RunResult, output_dir: Path | None) -> None:
+        """Call every plugin's ``tampkit_on_run_end``."""
         self._manager.hook.tampkit_on_run_end(result=result, output_dir=output_dir)

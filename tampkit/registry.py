@@ -81,12 +81,14 @@ class ComponentRegistry:
         self._specs[key] = ComponentSpec(kind, name, factory, params, description, self._current_plugin)
 
     def get(self, kind: ComponentKind, name: str) -> ComponentSpec:
+        """The component ``name`` of ``kind``; raises :class:`UnknownComponentError` listing the registered ones."""
         try:
             return self._specs[(kind, name)]
         except KeyError:
             raise UnknownComponentError(kind, name, self.names(kind)) from None
 
     def names(self, kind: ComponentKind) -> list[str]:
+        """The registered names of ``kind``, sorted."""
         return sorted(name for k, name in self._specs if k is kind)
 
     def __iter__(self) -> Iterator[ComponentSpec]:

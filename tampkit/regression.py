@@ -12,10 +12,10 @@ latest state in which that placement holds.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from tampkit.components import GeometryOptimiser, GeometryRequest, GeometryResult, PredicateModel, StageStatus
+from tampkit.components import GeometryOptimiser, GeometryRequest, PredicateModel, StageStatus
 from tampkit.loading import DomainSpec
 from tampkit.mapping import literals_for
 from tampkit.model import (
@@ -81,12 +81,8 @@ def regress(
     avoid: Mapping[Batch, tuple[GeometricState, ...]],
     seed: int,
     deadline: Deadline,
-    on_solve: Callable[[GeometryResult], None] = lambda result: None,
 ) -> RegressionResult:
-    """Generate poses for every placement of ``plan``; see the module docstring.
-
-    ``on_solve`` is called with each optimiser result, for reporting.
-    """
+    """Generate poses for every placement of ``plan``; see the module docstring."""
     all_placements = placements(plan, domain)
     poses: dict[Placement, Pose] = {}
     solutions: dict[Batch, GeometricState] = {}
@@ -115,7 +111,6 @@ def regress(
             deadline=deadline,
         )
         result = optimiser.solve(request)
-        on_solve(result)
         if result.status is not StageStatus.OK or result.poses is None:
             assert result.failure is not None
             failure = Failure(

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from enum import IntEnum, StrEnum
 from typing import Any
 
-from tampkit.components import StageStatus
+from tampkit.components import SimulationResult, StageStatus
 from tampkit.model import Failure, GeometricPlan, Stage, SymbolicPlan
 
 RESULT_SCHEMA = 1
@@ -33,6 +33,7 @@ class ExitCode(IntEnum):
 
     @classmethod
     def for_status(cls, status: RunStatus) -> ExitCode:
+        """The exit code of a run that ended with ``status``."""
         return {
             RunStatus.SOLVED: cls.SOLVED,
             RunStatus.NO_PLAN: cls.NO_PLAN,
@@ -42,6 +43,8 @@ class ExitCode(IntEnum):
 
 
 class BacktrackKind(StrEnum):
+    """Which level Algorithm 1 backtracks at: the geometry of the same plan, or another symbolic plan."""
+
     GEOMETRIC = "geometric"
     SYMBOLIC = "symbolic"
 
@@ -82,6 +85,7 @@ class StageTimes:
     total: float = 0.0
 
     def to_dict(self) -> dict[str, float]:
+        """Seconds per stage as JSON."""
         return {
             "symbolic": self.symbolic,
             "geometry": self.geometry,
@@ -99,6 +103,10 @@ class RunResult:
     ``symbolic_plan`` and ``geometric_plan`` are the solution when solved, or
     the last ones reached otherwise. ``failures`` lists every failure in the
     order it happened, the last one being the reason a run did not solve.
+    ``simulation`` is the physics check that passed the solution, with the
+    tracks of the objects and the robot (for the report; not in
+    ``result.json``), or ``None`` when the run did not solve or simulated
+    nothing.
     """
 
     status: RunStatus
@@ -113,6 +121,7 @@ class RunResult:
     failures: tuple[Failure, ...] = ()
     components: Mapping[str, str] = field(default_factory=dict)
     object_types: Mapping[str, str] = field(default_factory=dict)
+    simulation: SimulationResult | None = field(default=None, compare=False, repr=False)
 
     @property
     def reason(self) -> Failure | None:

@@ -51,6 +51,7 @@ class RobotSpec:
             raise ValueError(f"robot {self.name!r}: active_arm {self.active_arm!r} is not one of {names}")
 
     def arm(self, name: str) -> ArmSpec:
+        """The arm called ``name``; raises ``KeyError`` if the robot has none."""
         for arm in self.arms:
             if arm.name == name:
                 return arm

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -40,12 +41,29 @@ def _plain(node: Any) -> Any:
     return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
 
 
+def _limits_from_config(cfg: DictConfig) -> Limits:
+    """The run's backtracking limits and budget; raises :class:`InputError`
+    naming each key whose value cannot be used."""
+    geometric, symbolic, seconds = cfg.backtrack.geometric, cfg.backtrack.symbolic, cfg.budget.seconds
+    problems = [
+        f"backtrack.{key}={value}: must be 0 or more"
+        for key, value in (("geometric", geometric), ("symbolic", symbolic))
+        if value < 0
+    ]
+    if not seconds > 0:
+        problems.append(f"budget.seconds={seconds:g}: must be more than 0")
+    if problems:
+        raise InputError("; ".join(problems))
+    return Limits(geometric, symbolic, seconds)
+
+
 def build_driver(cfg: DictConfig, host: PluginHost, output_dir: Path | None) -> Driver:
     """Everything a run needs, from the config; raises :class:`InputError`
     naming the culprit when something cannot be used."""
     robot = robot_from_config(_required(cfg, "robot"))
     scene = scene_from_config(_required(cfg, "scene"))
     domain = domain_from_config(_plain(cfg.domain))
+    limits = _limits_from_config(cfg)
     context = ComponentContext(params={}, scene=scene, robot=robot, seed=cfg.seed, output_dir=output_dir)
     built: dict[ComponentKind, object | None] = {}
     for kind in ComponentKind:
@@ -59,9 +77,6 @@ def build_driver(cfg: DictConfig, host: PluginHost, output_dir: Path | None) -> 
         simulator=built[ComponentKind.SIMULATOR],  # type: ignore[arg-type]
         names={kind.value: cfg[kind.value].name for kind in ComponentKind},
     )
-    limits = Limits(cfg.backtrack.geometric, cfg.backtrack.symbolic, cfg.budget.seconds)
-    if min(limits.geometric_backtracks, limits.symbolic_backtracks) < 0 or limits.seconds <= 0:
-        raise InputError("backtrack limits must be >= 0 and budget.seconds > 0")
     return Driver(
         scene=scene,
         robot=robot,
@@ -81,18 +96,21 @@ def setup_failure(cfg: DictConfig, error: Exception) -> RunResult:
     robot = cfg.get("robot")
     return RunResult(
         status=RunStatus.ERROR,
-        scene=scene.name if scene is not None else "?",
-        robot=robot.name if robot is not None else None,
+        scene=scene.get("name", "?") if scene is not None and not OmegaConf.is_missing(scene, "name") else "?",
+        robot=robot.get("name") if robot is not None and not OmegaConf.is_missing(robot, "name") else None,
         seed=cfg.get("seed", 0),
         failures=(Failure(Stage.SETUP, "bad_input", str(error)),),
     )
 
 
 def write_result(result: RunResult, output_dir: Path) -> Path:
-    """Write ``result.json`` into ``output_dir`` and return its path."""
+    """Write ``result.json`` into ``output_dir`` and return its path; the file
+    appears whole or not at all (a job killed while writing leaves none)."""
     output_dir.mkdir(parents=True, exist_ok=True)
     path = output_dir / RESULT_FILE
-    path.write_text(json.dumps(result.to_dict(), indent=2) + "\n")
+    written = path.with_name(f".{RESULT_FILE}.{os.getpid()}")
+    written.write_text(json.dumps(result.to_dict(), indent=2) + "\n")
+    os.replace(written, path)
     return path
 
 

@@ -6,17 +6,22 @@ there, each as CSV and markdown:
 
 * ``summary``: one row per job with its overrides, status, backtracks and times;
 * ``table3``: the paper's Table 3 (backtracks, total time, outcome: ``individual``,
-  ``nested`` or ``failed``) beside the paper's own numbers and the speed-up;
+  ``nested`` or ``failed``) beside the paper's own numbers and outcomes, and the speed-up;
 * ``table4``: the paper's Table 4 (seconds per stage) beside the paper's.
 
-A job that died without writing its result still gets a row (status
-``missing``), so no job's outcome is lost.
+``table3`` and ``table4`` are written only where some job ran on a tray scene.
+Settings that the sweep varies (or, for the backtracking limits, sets) get columns
+of their own in all three (:func:`setting_keys`), so that jobs differing only in
+them can be told apart. A job that died without writing its result still gets a
+row (status ``missing``), so no job's outcome is lost.
 """
 
 from __future__ import annotations
 
 import csv
 import json
+import re
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -43,6 +48,15 @@ SUMMARY_COLUMNS = (
     *(f"{stage}_s" for stage in STAGES),
     "reason",
 )
+
+# The backtracking limits, from each job's composed config: config key -> column.
+LIMIT_COLUMNS = {"backtrack.geometric": "geometric_limit", "backtrack.symbolic": "symbolic_limit"}
+
+# Override keys whose values the tables show in columns of their own already.
+SHOWN_KEYS = frozenset({"robot", "scene", "scene.cups", "seed"})
+
+# What each table written holds, for the sweep's last line.
+TABLE_TITLES = {"summary": "summary", "table3": "table3 (the paper's Table 3)", "table4": "table4 (time per stage)"}
 
 # Table 3 of the paper: (tray, cups) -> (geometric backtracks, symbolic backtracks, total s, outcome) per
 # reported run; its caption gives the outcomes (tray F, four cups: F_1 found no plan, F_2 placed the cups
@@ -93,11 +107,47 @@ PAPER_TABLE4: dict[tuple[str, int], tuple[float, float, float, float]] = {
 }
 
 
-def _overrides(job_dir: Path) -> str:
+def _overrides(job_dir: Path) -> list[str]:
+    """The job's command-line overrides, as Hydra saved them, with booleans as
+    they are typed (Hydra's sweeper writes ``output.pictures=false`` as ``False``)."""
     path = job_dir / ".hydra" / "overrides.yaml"
+    saved = [str(o) for o in OmegaConf.load(path)] if path.exists() else []
+    return [re.sub(r"=(True|False)$", lambda match: f"={match.group(1).lower()}", o) for o in saved]
+
+
+def override_values(overrides: Sequence[str]) -> dict[str, str]:
+    """Config key -> value for each ``key=value`` override (``+``/``++``/``~`` prefixes dropped)."""
+    pairs = (override.split("=", 1) for override in overrides if "=" in override)
+    return {key.lstrip("+~"): value for key, value in pairs}
+
+
+def job_limits(job_dir: Path) -> dict[str, Any]:
+    """The job's backtracking limits as its composed config (``.hydra/config.yaml``) has them."""
+    path = job_dir / ".hydra" / "config.yaml"
     if not path.exists():
-        return ""
-    return " ".join(str(o) for o in OmegaConf.load(path))
+        return {}
+    config = OmegaConf.load(path)
+    values = {key: OmegaConf.select(config, key, default=None) for key in LIMIT_COLUMNS}
+    return {key: value for key, value in values.items() if value is not None}
+
+
+def setting_keys(overrides: Sequence[dict[str, str]], limits: Sequence[dict[str, Any]]) -> list[str]:
+    """The config keys that get columns, given each job's :func:`override_values`
+    and :func:`job_limits`: a backtracking limit where some job overrides it or the
+    jobs' limits differ; any other overridden key whose value differs between
+    jobs, but those whose values the tables show already (:data:`SHOWN_KEYS`)."""
+    keys = [
+        key
+        for key in LIMIT_COLUMNS
+        if any(key in job for job in overrides) or len({str(job.get(key)) for job in limits}) > 1
+    ]
+    overridden = dict.fromkeys(key for job in overrides for key in job)
+    keys += [
+        key
+        for key in overridden
+        if key not in SHOWN_KEYS and key not in LIMIT_COLUMNS and len({job.get(key, "") for job in overrides}) > 1
+    ]
+    return keys
 
 
 def outcome(result: dict[str, Any]) -> str:
@@ -117,19 +167,26 @@ def summary_row(job_dir: Path) -> dict[str, Any]:
     """One row of the summary for the job whose output directory is ``job_dir``."""
     row: dict[str, Any] = dict.fromkeys(SUMMARY_COLUMNS, "")
     row["job"] = job_dir.name
-    row["overrides"] = _overrides(job_dir)
-    result_path = job_dir / RESULT_FILE
-    if not result_path.exists():
-        row["status"] = "missing"
-        row["outcome"] = "failed"
-        row["reason"] = "the job wrote no result.json (it crashed or was killed)"
+    overrides = _overrides(job_dir)
+    row["overrides"] = " ".join(overrides)
+    try:
+        result = json.loads((job_dir / RESULT_FILE).read_text())
+        times, backtracks, plan = result["times"], result["backtracks"], result["plan"]
+    except (OSError, ValueError, KeyError, TypeError) as error:
+        if isinstance(error, FileNotFoundError):
+            reason = "the job wrote no result.json (it crashed or was killed)"
+        else:
+            reason = f"its result.json cannot be read ({type(error).__name__}: {error})"
+        row.update(status="missing", outcome="failed", reason=reason)
         return row
-    result = json.loads(result_path.read_text())
-    times, backtracks, plan = result["times"], result["backtracks"], result["plan"]
+    objects = result.get("objects", {})
     row.update(
         scene=result["scene"],
         robot=result["robot"] or "",
-        cups=sum(kind == "cup" for kind in result.get("objects", {}).values()),
+        # a job refused before its scene was built has no objects: the cups it asked for
+        cups=sum(kind == "cup" for kind in objects.values())
+        if objects
+        else override_values(overrides).get("scene.cups", ""),
         seed=result["seed"],
         status=result["status"],
         outcome=outcome(result),
@@ -161,30 +218,35 @@ def _ratio(paper: float | None, ours: object) -> float | str:
     return round(paper / ours, 1) if paper and isinstance(ours, float) and ours > 0 else ""
 
 
-def table3_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Table 3: per job on a tray scene, ours beside the paper's. ``speedup`` is
-    the paper's time (:func:`paper_time`) over our whole run's; ``planning_s`` and
+def _job_columns(row: dict[str, Any], key: tuple[str, int], settings: Sequence[str]) -> dict[str, Any]:
+    """The columns naming a job in Table 3 and Table 4: robot, tray, cups, seed and the sweep's ``settings``."""
+    return {"robot": row["robot"], "tray": key[0], "cups": key[1], "seed": row["seed"], **{c: row[c] for c in settings}}
+
+
+def table3_rows(rows: Sequence[dict[str, Any]], settings: Sequence[str] = ()) -> list[dict[str, Any]]:
+    """Table 3: per job on a tray scene, ours beside the paper's, with the
+    ``settings`` columns of the summary rows. ``speedup`` is the paper's time
+    (:func:`paper_time`) over our whole run's; ``planning_s`` and
     ``planning_speedup`` leave out our physics check (the simulation stage),
     which the paper's system did not have: its total is symbolic planning,
-    geometry and path planning (its Table 4)."""
+    geometry and path planning (its Table 4). A run that found no plan has no
+    speed-up: its time is not that of a solution."""
     table = []
     for row, key in _tray_jobs(rows):
         paper = PAPER_TABLE3.get(key, ())
-        paper_total = paper_time(key, row["outcome"])
+        paper_total = paper_time(key, row["outcome"]) if row["outcome"] != "failed" else None
         total = row["total_s"]
         planning = round(total - row["simulation_s"], 3) if isinstance(total, float) else ""
         table.append(
             {
-                "robot": row["robot"],
-                "tray": key[0],
-                "cups": key[1],
-                "seed": row["seed"],
+                **_job_columns(row, key, settings),
                 "geometric_backtracks": row["geometric_backtracks"],
                 "symbolic_backtracks": row["symbolic_backtracks"],
                 "total_s": total,
                 "outcome": row["outcome"],
                 "paper_backtracks": " / ".join(f"{g},{s}" for g, s, _, _ in paper),
                 "paper_total_s": " / ".join(f"{t:.2f}" for _, _, t, _ in paper),
+                "paper_outcome": " / ".join(theirs for _, _, _, theirs in paper),
                 "speedup": _ratio(paper_total, total),
                 "planning_s": planning,
                 "planning_speedup": _ratio(paper_total, planning),
@@ -193,11 +255,13 @@ def table3_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     return table
 
 
-def table4_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Table 4: seconds per stage per job on a tray scene, with the paper's where it reported them."""
+def table4_rows(rows: Sequence[dict[str, Any]], settings: Sequence[str] = ()) -> list[dict[str, Any]]:
+    """Table 4: seconds per stage per job on a tray scene, with its outcome and
+    the ``settings`` columns of the summary rows, beside the paper's seconds
+    where it reported them."""
     table = []
     for row, key in _tray_jobs(rows):
-        entry = {"robot": row["robot"], "tray": key[0], "cups": key[1], "seed": row["seed"]}
+        entry = {**_job_columns(row, key, settings), "outcome": row["outcome"]}
         entry.update({stage: row[f"{stage}_s"] for stage in STAGES})
         paper = PAPER_TABLE4.get(key) or ("", "", "", "")
         entry["paper_symbolic"], entry["paper_geometry"], entry["paper_motion"], entry["paper_total"] = paper
@@ -216,27 +280,60 @@ def write_table(rows: Sequence[dict[str, Any]], columns: Sequence[str], stem: Pa
     stem.with_suffix(".md").write_text("\n".join(lines) + "\n")
 
 
-def summarise(sweep_dir: Path) -> list[dict[str, Any]]:
-    """Write the summary, Table 3 and Table 4 for every job directory of a sweep."""
+def summarise(sweep_dir: Path) -> dict[str, list[dict[str, Any]]]:
+    """Write the summary, and Table 3 and Table 4 where some job ran on a tray
+    scene, for every job directory of a sweep; return each table written, by
+    name (``summary``, ``table3``, ``table4``), with its rows."""
     job_dirs = sorted(
         (p for p in sweep_dir.iterdir() if p.is_dir() and (p / ".hydra").is_dir()),
         key=lambda p: (len(p.name), p.name),
     )
-    rows = [summary_row(d) for d in job_dirs]
-    write_table(rows, SUMMARY_COLUMNS, sweep_dir / "summary")
-    table3 = table3_rows(rows)
+    overrides = [override_values(_overrides(d)) for d in job_dirs]
+    limits = [job_limits(d) for d in job_dirs]
+    keys = setting_keys(overrides, limits)
+    settings = [LIMIT_COLUMNS.get(key, key) for key in keys]
+    rows = []
+    for job_dir, overridden, limit in zip(job_dirs, overrides, limits, strict=True):
+        row = summary_row(job_dir)
+        values = {**overridden, **limit}
+        row.update({column: values.get(key, "") for key, column in zip(keys, settings, strict=True)})
+        rows.append(row)
+    after_seed = SUMMARY_COLUMNS.index("seed") + 1
+    write_table(rows, [*SUMMARY_COLUMNS[:after_seed], *settings, *SUMMARY_COLUMNS[after_seed:]], sweep_dir / "summary")
+    tables = {"summary": rows}
+    table3 = table3_rows(rows, settings)
     if table3:
-        write_table(table3, list(table3[0]), sweep_dir / "table3")
-        table4 = table4_rows(rows)
-        write_table(table4, list(table4[0]), sweep_dir / "table4")
-    return rows
+        tables.update(table3=table3, table4=table4_rows(rows, settings))
+        for name in ("table3", "table4"):
+            write_table(tables[name], list(tables[name][0]), sweep_dir / name)
+    return tables
+
+
+def sweep_line(tables: dict[str, list[dict[str, Any]]], sweep_dir: Path) -> str:
+    """The sweep's last line: how many jobs, and which of :func:`summarise`'s ``tables`` are where."""
+    jobs = len(tables["summary"])
+    titles = [TABLE_TITLES[name] for name in tables]
+    named = titles[0] if len(titles) == 1 else f"{', '.join(titles[:-1])} and {titles[-1]}"
+    return f"tampkit: {jobs} job{'s' if jobs != 1 else ''}: {named}, as .md and .csv, in {sweep_dir}/"
+
+
+failed_jobs: list[str] = []
+"""The jobs of this process's last sweep that ended in error or wrote no result
+(the ``tampkit`` command exits with :attr:`ExitCode.ERROR` when there are any)."""
 
 
 class SweepSummary(Callback):
     """Hydra callback writing the sweep's tables when a multirun ends."""
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+        """Write the tables into the sweep directory and print where they are,
+        and which jobs ended in error."""
         sweep_dir = Path(config.hydra.sweep.dir)
-        if sweep_dir.is_dir():
-            rows = summarise(sweep_dir)
-            print(f"tampkit: {len(rows)} jobs summarised in {sweep_dir / 'summary.md'}")
+        if not sweep_dir.is_dir():
+            return
+        tables = summarise(sweep_dir)
+        print(sweep_line(tables, sweep_dir))
+        failed_jobs[:] = [str(row["job"]) for row in tables["summary"] if row["status"] in ("error", "missing")]
+        if failed_jobs:
+            jobs = f"job{'s' if len(failed_jobs) > 1 else ''} {', '.join(failed_jobs)}"
+            print(f"tampkit: {jobs} ended in error (see summary.md)", file=sys.stderr)

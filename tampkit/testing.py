@@ -7,7 +7,7 @@ with overrides, and run the real pipeline::
 
     def test_my_optimiser(tmp_path):
         result = testing.run(
-            ["+robot=kuka", "+scene=tray_a", "optimiser.name=mine", "optimiser.params={}"],
+            ["+robot=kuka", "+scene=tray_a", "optimiser.name=mine"],
             plugins={"mine": my_plugin_module},
             output_dir=tmp_path,
         )
@@ -23,8 +23,10 @@ from hydra import compose as hydra_compose
 from hydra import initialize_config_module
 from omegaconf import DictConfig, OmegaConf
 
+from tampkit.cli import apply_overrides_as_tampkit_does
 from tampkit.config import register_schemas
-from tampkit.loading import DomainSpec, domain_from_config
+from tampkit.loading import DomainSpec, domain_from_config, scene_from_config
+from tampkit.model import Scene
 from tampkit.plugins import PluginHost
 from tampkit.resources import CONFIG_PACKAGE
 from tampkit.results import RunResult
@@ -37,8 +39,10 @@ def plugin_host(plugins: Mapping[str, object] | None = None) -> PluginHost:
 
 
 def compose(overrides: Sequence[str] = ()) -> DictConfig:
-    """The ``tampkit`` config composed with command-line style overrides."""
+    """The ``tampkit`` config composed with command-line style overrides, applied as
+    the command line applies them."""
     register_schemas()
+    apply_overrides_as_tampkit_does()
     with initialize_config_module(config_module=CONFIG_PACKAGE, version_base=None):
         return hydra_compose(config_name="tampkit", overrides=list(overrides))
 
@@ -47,6 +51,13 @@ def domain(name: str = "cups") -> DomainSpec:
     """A bundled symbolic domain (``conf/domain/NAME.yaml``) as the pipeline loads it."""
     node = compose([f"domain={name}"]).domain
     return domain_from_config(OmegaConf.to_container(node, resolve=True))  # type: ignore[arg-type]
+
+
+def scene(overrides: Sequence[str] = ()) -> Scene:
+    """The scene of the config composed with ``overrides`` (``+scene=tray_f``,
+    ``scene.cups=4``, ...), as the pipeline loads it."""
+    node = compose(overrides).scene
+    return scene_from_config(OmegaConf.to_container(node, resolve=True))  # type: ignore[arg-type]
 
 
 def run(

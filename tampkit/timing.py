@@ -20,10 +20,12 @@ class Deadline:
 
     @classmethod
     def after(cls, seconds: float) -> Deadline:
+        """The deadline ``seconds`` from now."""
         return cls(time.monotonic() + seconds)
 
     @classmethod
     def never(cls) -> Deadline:
+        """A deadline that never expires."""
         return cls(float("inf"))
 
     def remaining(self) -> float:
@@ -32,6 +34,7 @@ class Deadline:
 
     @property
     def expired(self) -> bool:
+        """Whether the time is up."""
         return time.monotonic() >= self.expires_at
 
     def bounded(self, seconds: float) -> float:
@@ -47,6 +50,7 @@ class StageClock:
 
     @contextmanager
     def measure(self, stage: str) -> Iterator[None]:
+        """Add the time spent inside the ``with`` block to ``stage``."""
         start = time.perf_counter()
         try:
             yield
@@ -54,4 +58,5 @@ class StageClock:
             self._seconds[stage] = self._seconds.get(stage, 0.0) + time.perf_counter() - start
 
     def seconds(self, stage: str) -> float:
+        """The seconds spent in ``stage`` so far (0 if never measured)."""
         return self._seconds.get(stage, 0.0)

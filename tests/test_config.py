@@ -4,9 +4,13 @@ from __future__ import annotations
 
 import pytest
 from hydra.errors import ConfigCompositionException
+from omegaconf import OmegaConf
 from omegaconf.errors import ConfigKeyError, ValidationError
 
 from tampkit import testing
+from tampkit.errors import InputError
+from tampkit.loading import scene_from_config
+from tampkit.model import Scene
 from tampkit.resources import config_dir
 from tampkit.runner import choices
 
@@ -61,3 +65,47 @@ def test_misspelt_key_in_a_user_scene_file_is_rejected(tmp_path):
 def test_backtracking_limits_and_seed_are_plain_keys():
     cfg = testing.compose(["backtrack.geometric=6", "backtrack.symbolic=1", "seed=7", "budget.seconds=30"])
     assert (cfg.backtrack.geometric, cfg.backtrack.symbolic, cfg.seed, cfg.budget.seconds) == (6, 1, 7, 30.0)
+
+
+def tray_a(cups: int) -> Scene:
+    node = OmegaConf.to_container(testing.compose(["+scene=tray_a", f"scene.cups={cups}"]).scene)
+    assert isinstance(node, dict)
+    return scene_from_config(node)
+
+
+@pytest.mark.parametrize("cups", [0, -1, 5])
+def test_scene_cups_outside_one_to_the_scenes_cups_is_refused_with_the_range(cups):
+    with pytest.raises(InputError, match=f"^scene.cups={cups}: scene 'tray_a' has 4 cups; choose 1 to 4$"):
+        tray_a(cups)
+
+
+def test_scene_cups_keeps_the_first_cups():
+    scene = tray_a(2)
+    assert [o.name for o in scene.objects if o.type == "cup"] == ["cup1", "cup2"]
+
+
+def test_an_unknown_shape_is_refused_with_the_shapes():
+    node = OmegaConf.to_container(testing.compose(["+scene=tray_b", "scene.objects.block.shape=sphere"]).scene)
+    assert isinstance(node, dict)
+    with pytest.raises(InputError, match=r"^scene.objects.block: shape='sphere': choose one of box, cylinder, cup$"):
+        scene_from_config(node)
+
+
+def test_compose_sets_a_component_parameter_its_config_file_does_not_list_as_the_command_line_does():
+    cfg = testing.compose(["+robot=kuka", "+scene=tray_a", "simulator.params.grasp=friction"])
+    assert cfg.simulator.params.grasp == "friction"
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        ["optimiser.name=mine", "optimiser.params.samples=5"],
+        ["optimiser.params.samples=5", "optimiser.name=mine"],
+    ],
+    ids=["name-first", "params-first"],
+)
+def test_naming_another_component_drops_the_parameters_of_the_one_the_config_file_chose(overrides):
+    cfg = testing.compose(["+robot=kuka", "+scene=tray_a", *overrides])
+    assert cfg.optimiser.name == "mine" and OmegaConf.to_container(cfg.optimiser.params) == {"samples": 5}
+    same = testing.compose(["+robot=kuka", "+scene=tray_a", "optimiser.name=bfgs", "optimiser.params.restarts=3"])
+    assert same.optimiser.params.restarts == 3 and "evaluations" in same.optimiser.params  # bfgs keeps its own

@@ -46,7 +46,7 @@ def test_the_same_seed_gives_the_same_plan(tmp_path):
             [
                 sys.executable,
                 "-c",
-                "from tampkit.cli import main; main()",
+                "from tampkit.cli import console_main; console_main()",
                 "+robot=kuka",
                 "+scene=tray_c",
                 "scene.cups=2",
@@ -61,3 +61,27 @@ def test_the_same_seed_gives_the_same_plan(tmp_path):
         return json.loads((out / "result.json").read_text())["plan"]
 
     assert plan("first") == plan("second")
+
+
+def test_a_run_plans_the_same_whatever_ran_before_it_in_the_process(monkeypatch):
+    from tampkit_plugins.ompl import planning
+
+    sampled = []
+    real = planning.JointSpacePlanner._planned
+
+    def counting(self, *args, **kwargs):
+        sampled.append(1)
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(planning.JointSpacePlanner, "_planned", counting)
+
+    def plan(seed: int) -> dict:
+        overrides = ["+robot=justin", "+scene=tray_b", "scene.cups=1", f"seed={seed}", *QUIET]
+        result = testing.run(overrides, plugins={})
+        assert result.status is RunStatus.SOLVED, result.summary()
+        return result.to_dict()["plan"]
+
+    first = plan(0)
+    assert sampled, "tray B's cup needs a sampled (OMPL) motion, or this test shows nothing"
+    plan(3)
+    assert plan(0) == first

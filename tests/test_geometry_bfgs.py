@@ -14,7 +14,6 @@ from tampkit_plugins.paper.common import paper_scene, parse_literals
 
 from tampkit import resources, testing
 from tampkit.components import ComponentContext, GeometryRequest, PredicateModel, StageStatus
-from tampkit.loading import scene_from_config
 from tampkit.model import Atom, GeometricState, Literal
 from tampkit.results import RunStatus
 
@@ -84,7 +83,7 @@ def test_a_goal_the_model_cannot_meet_fails_after_the_restart_budget(model: Pred
 
 def test_cups_put_on_the_crowded_tray_rest_on_it_where_the_raw_optimum_leaves_air_below() -> None:
     base = ["+robot=kuka", "+scene=tray_f", "scene.cups=4", "seed=0", "motion=none", "simulator=none"]
-    scene = scene_from_config(OmegaConf.to_container(testing.compose(base).scene, resolve=True))
+    scene = testing.scene(base)
     top = scene.initial["tray"].position[2] + scene.object("tray").size[2]
     gaps = {}
     for limit in (0.0, BfgsParams().settle_limit):

@@ -3,6 +3,7 @@ closed-world literals of whole plan states, several objects placed jointly, nest
 
 from __future__ import annotations
 
+import types
 from typing import Any
 
 import pytest
@@ -12,8 +13,14 @@ from tampkit_plugins.kde import build as build_model
 from tampkit_plugins.kde.labelling import Body, above, interpenetrate, nested_in, touching
 
 from tampkit import resources, testing
-from tampkit.components import ComponentContext, GeometryOptimiser, GeometryRequest, PredicateModel, StageStatus
-from tampkit.loading import scene_from_config
+from tampkit.components import (
+    ComponentContext,
+    GeometryOptimiser,
+    GeometryRequest,
+    GeometryResult,
+    PredicateModel,
+    StageStatus,
+)
 from tampkit.mapping import classify, literals_for
 from tampkit.model import (
     Atom,
@@ -30,26 +37,11 @@ from tampkit.timing import Deadline
 DOMAIN = testing.domain()
 
 
-def _scene(name: str, cups: int) -> Scene:
-    """A bundled scene (its ``defaults`` merged in) with its first ``cups`` cups."""
-    config = OmegaConf.load(resources.config_dir() / "scene" / f"{name}.yaml")
-    for base in config.pop("defaults", []):
-        if base != "_self_":
-            config = OmegaConf.merge(OmegaConf.load(resources.config_dir() / "scene" / f"{base}.yaml"), config)
-    node: dict[str, Any] = OmegaConf.to_container(config, resolve=True)  # type: ignore[assignment]
-    for spec in node["objects"].values():
-        spec.setdefault("shape", "box")
-        spec.setdefault("movable", False)
-        spec.setdefault("properties", [])
-        spec["pose"] = {"orientation": [1.0, 0.0, 0.0, 0.0], **spec["pose"]}
-    node["cups"] = cups
-    return scene_from_config(node)
-
-
 @pytest.fixture(scope="module")
 def model() -> PredicateModel:
     params = OmegaConf.to_container(OmegaConf.load(resources.config_dir() / "predicates" / "kde.yaml").params)
-    return build_model(ComponentContext(params=params, scene=_scene("tray_a", 1), robot=None, seed=0))  # type: ignore[arg-type]
+    scene = testing.scene(["+scene=tray_a", "scene.cups=1"])
+    return build_model(ComponentContext(params=params, scene=scene, robot=None, seed=0))  # type: ignore[arg-type]
 
 
 def _optimiser(**overrides: object) -> GeometryOptimiser:
@@ -57,7 +49,9 @@ def _optimiser(**overrides: object) -> GeometryOptimiser:
         OmegaConf.load(resources.config_dir() / "optimiser" / "bfgs.yaml").params
     )
     params.update(overrides)
-    return build_optimiser(ComponentContext(params=params, scene=_scene("tray_a", 1), robot=None, seed=0))
+    return build_optimiser(
+        ComponentContext(params=params, scene=testing.scene(["+scene=tray_a", "scene.cups=1"]), robot=None, seed=0)
+    )
 
 
 def _plan(model: PredicateModel, scene: Scene, placements: list[tuple[str, str, str]], final: set[str]) -> SymbolicPlan:
@@ -111,22 +105,28 @@ def _regress(
 
 
 def test_two_cups_placed_jointly_stand_apart_on_the_tray(model: PredicateModel) -> None:
-    scene = _scene("tray_a", 2)
+    scene = testing.scene(["+scene=tray_a", "scene.cups=2"])
     plan = _plan(model, scene, [("cup1", "move", "tray"), ("cup2", "move", "tray")], _on_tray(["cup1", "cup2"]))
-    solved = []
+    optimiser = _optimiser()
+    requests = []
+
+    def solve(request: GeometryRequest) -> GeometryResult:
+        requests.append(request)
+        return optimiser.solve(request)
+
+    recording = types.SimpleNamespace(solve=solve)
     result = regress(
         plan,
         scene=scene,
         domain=DOMAIN,
         model=model,
-        optimiser=_optimiser(),
+        optimiser=recording,
         avoid={},
         seed=0,
         deadline=Deadline.after(30),
-        on_solve=solved.append,
     )
     assert result.status is StageStatus.OK and result.plan is not None
-    assert len(solved) == 1  # both placements hold in the last state: one joint request
+    assert [request.place for request in requests] == [("cup1", "cup2")]  # both hold in the last state: one request
     final = result.plan.steps[-1].state
     tray, table = _body(scene, final, "tray"), _body(scene, final, "table")
     cups = [_body(scene, final, c) for c in ("cup1", "cup2")]
@@ -138,7 +138,7 @@ def test_two_cups_placed_jointly_stand_apart_on_the_tray(model: PredicateModel) 
 
 
 def test_a_cup_nested_in_another_on_the_tray(model: PredicateModel) -> None:
-    scene = _scene("tray_a", 2)
+    scene = testing.scene(["+scene=tray_a", "scene.cups=2"])
     final = _on_tray(["cup1", "cup2"]) | {"(above cup2 cup1)", "(touching cup2 cup1)", "(touching cup1 cup2)"}
     final -= {"(touching cup2 tray)"}
     plan = _plan(model, scene, [("cup1", "move", "tray"), ("cup2", "stack", "cup1")], final)
@@ -151,7 +151,7 @@ def test_a_cup_nested_in_another_on_the_tray(model: PredicateModel) -> None:
 
 
 def test_three_cups_fill_the_pockets_of_tray_d_and_a_fourth_nests(model: PredicateModel) -> None:
-    scene = _scene("tray_d", 4)
+    scene = testing.scene(["+scene=tray_d", "scene.cups=4"])
     cups = ["cup1", "cup2", "cup3", "cup4"]
     final = _on_tray(cups) | {"(above cup4 cup1)", "(touching cup4 cup1)", "(touching cup1 cup4)"}
     final -= {"(touching cup4 tray)"}
@@ -170,7 +170,7 @@ def test_three_cups_fill_the_pockets_of_tray_d_and_a_fourth_nests(model: Predica
 
 
 def test_four_cups_on_the_cluttered_tray_fail_within_the_budget_naming_the_state(model: PredicateModel) -> None:
-    scene = _scene("tray_d", 4)
+    scene = testing.scene(["+scene=tray_d", "scene.cups=4"])
     cups = ["cup1", "cup2", "cup3", "cup4"]
     plan = _plan(model, scene, [(c, "move", "tray") for c in cups], _on_tray(cups))
     optimiser = _optimiser(evaluations=300, time_limit=60.0)
@@ -188,7 +188,7 @@ def test_four_cups_on_the_cluttered_tray_fail_within_the_budget_naming_the_state
 
 
 def test_a_rejected_solution_is_masked_in_the_next_regression(model: PredicateModel) -> None:
-    scene = _scene("tray_a", 1)
+    scene = testing.scene(["+scene=tray_a", "scene.cups=1"])
     plan = _plan(model, scene, [("cup1", "move", "tray")], _on_tray(["cup1"]))
     first = _regress(model, scene, plan)
     assert first.status is StageStatus.OK
@@ -201,7 +201,7 @@ def test_a_rejected_solution_is_masked_in_the_next_regression(model: PredicateMo
 
 
 def test_a_start_is_drawn_clear_of_the_obstacles_and_the_same_seed_gives_the_same_poses(model: PredicateModel) -> None:
-    scene = _scene("tray_d", 1)
+    scene = testing.scene(["+scene=tray_d", "scene.cups=1"])
     fixed = GeometricState({n: p for n, p in scene.initial.poses.items() if n != "cup1"})
     literals = tuple(literals_for(model, scene, SymbolicState.of(Atom.parse(a) for a in _on_tray(["cup1"])), ["cup1"]))
     request = GeometryRequest(scene, model, ("cup1",), fixed, literals, seed=5)

@@ -10,8 +10,8 @@ import pytest
 from omegaconf import OmegaConf
 from tampkit_plugins.kde import build
 from tampkit_plugins.kde.classifier import KdeClassifier
-from tampkit_plugins.kde.dataset import load_dataset
-from tampkit_plugins.kde.generate import DATA_DIR, generate
+from tampkit_plugins.kde.dataset import DATA_DIR, load_dataset
+from tampkit_plugins.kde.generate import generate
 from tampkit_plugins.paper.common import paper_scene
 
 from tampkit import resources

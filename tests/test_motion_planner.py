@@ -30,7 +30,7 @@ from tampkit_plugins.ompl.transforms import pose_matrix
 from tampkit import testing
 from tampkit.components import ComponentContext, ComponentKind, MotionRequest, StageStatus
 from tampkit.errors import InputError
-from tampkit.model import GeometricState, Pose, Scene, WorldObject
+from tampkit.model import GeometricState, Pose, PrimitiveKind, Scene, WorldObject
 
 sys.path.insert(0, str(Path(__file__).with_name("data")))
 from motion_plans import load, pick_and_place, saucer_plan, tray_plan
@@ -81,17 +81,27 @@ def test_a_four_cup_plan_gets_grasps_and_continuous_trajectories(tray_result: An
     assert steps[0].grasp.object_in_tool.position[2] == pytest.approx(0.07, abs=1e-3)
 
 
-def test_the_trajectories_are_collision_free(tray_result: Any) -> None:
+def test_the_open_hand_moves_free_of_collisions_to_each_grasp_and_away_from_each_release(tray_result: Any) -> None:
     scene, _robot, plan, result = tray_result
     planner = _planner(scene, _robot)
     arm = planner.arms[0]
     poses = dict(plan.initial.poses)
+    checked = set()
     for step in result.plan.steps:
-        if step.primitive.kind.value == "grasp":
-            path = np.array(step.trajectory.waypoints)[:-1, :6]  # before the fingers close
+        waypoints = np.array(step.trajectory.waypoints)[:, :6] if step.trajectory is not None else None
+        if step.primitive.kind is PrimitiveKind.GRASP:
+            path = waypoints[:-1]  # before the fingers close, among the objects where they were
             checker = CollisionChecker(arm.open, scene_obstacles(scene, poses))
-            assert checker.valid(densify(path, 0.02)).all()
+        elif step.primitive.kind is PrimitiveKind.RELEASE:
+            path = waypoints[1:]  # once the fingers are open, among the objects where they now are
+            checker = CollisionChecker(arm.open, scene_obstacles(scene, dict(step.state.poses)))
+        else:
+            poses = dict(step.state.poses)
+            continue
+        assert checker.valid(densify(path, 0.02)).all(), step.action
+        checked.add(step.primitive.kind)
         poses = dict(step.state.poses)
+    assert checked == {PrimitiveKind.GRASP, PrimitiveKind.RELEASE}
 
 
 def test_two_cups_very_close_on_the_saucer_make_the_second_placement_fail() -> None:
@@ -361,12 +371,12 @@ def test_a_via_path_making_a_long_detour_gives_way_to_a_quicker_planned_path() -
 
     def paths(vias: Any, detour: float) -> Any:
         return planner.paths.plan(
-            checker, start, goal, time_limit=1.0, simplify_time=0.02, resolution=0.02, vias=vias, detour=detour
+            checker, start, goal, time_limit=1.0, simplify_time=1.0, resolution=0.02, vias=vias, detour=detour
         )
 
     planned = paths(tuple, np.inf).path
     there, back = list(planned[1:-1]), list(planned[-2:0:-1])
-    detour = [[*there, goal, *back, start, *there]]
+    detour = [[*there, goal, *back, start] * 3 + there]  # three times there and back: far over 2x
     assert paths(lambda: detour, np.inf).path.tolist() == np.array([start, *detour[0], goal]).tolist()
     quicker = paths(lambda: detour, 2.0)
     assert quicker.status != "via"

@@ -50,3 +50,19 @@ def test_table1_classifies_every_atom_correctly(tmp_path: Path) -> None:
     }
     for label, expected in holds.items():
         assert [int(p >= 0.8) for p in states[label].values()] == expected
+
+
+@pytest.mark.parametrize(
+    ("settings", "message"),
+    [
+        (["report=heatmap", "report.cup=mug"], "report.cup='mug': tray_a has no such object (objects: table, tray,"),
+        (["report=heatmap", "+report.poses.mug=[0, 0, 0]"], "report.poses.mug='mug': tray_a has no such object"),
+        (["report=table1", "report.atoms=['(above mug tray)']"], "report.atoms: (above mug tray): no predicate"),
+    ],
+    ids=["heatmap-cup", "heatmap-pose", "table1-atom"],
+)
+def test_a_report_naming_what_its_scene_lacks_is_one_line(tmp_path: Path, settings: list[str], message: str) -> None:
+    command = [sys.executable, "-c", "from tampkit_plugins.paper.app import main; main()", *settings]
+    run = subprocess.run([*command, f"hydra.run.dir={tmp_path}"], capture_output=True, text=True)
+    assert run.returncode == 2 and "Traceback" not in run.stderr, run.stderr
+    assert run.stderr.startswith(f"tampkit-paper: error: {message}") and run.stderr.count("\n") == 1

@@ -36,6 +36,11 @@ def test_solves_first_time_and_writes_result(tmp_path):
     steps = document["plan"]["geometric"]["steps"]
     assert len(steps) == 6
     assert steps[1]["primitive"] == "move"
+    # the physics check that passed the plan reaches the observers, but not result.json
+    assert result.simulation is not None and result.simulation.states == tuple(
+        s.state for s in result.geometric_plan.steps
+    )
+    assert "simulation" not in document
 
 
 def test_initial_state_combines_learned_atoms_properties_and_domain_facts():
@@ -103,12 +108,14 @@ def test_simulated_state_that_differs_from_the_plan_forces_a_backtrack():
     assert (mismatch.stage, mismatch.reason) == (Stage.SIMULATION, "state_mismatch")
     assert mismatch.details["step"] == 2
     assert "(above cup1 tray)" in mismatch.details["missing"]
+    assert result.simulation is not None and result.simulation.states[1] == result.geometric_plan.steps[1].state
 
 
 def test_stage_timeout_ends_the_run_as_timeout():
     result = run("++motion.params.timeout=true")
     assert result.status is RunStatus.TIMEOUT
     assert result.symbolic_plan is not None and result.geometric_plan is not None
+    assert result.simulation is None
 
 
 def test_budget_exhausted_before_a_stage_is_a_timeout(tmp_path):
@@ -141,6 +148,7 @@ def test_disabled_motion_and_simulation_are_skipped():
     assert result.status is RunStatus.SOLVED
     assert CALLS["motion"] == [] and CALLS["simulator"] == []
     assert result.times.motion == 0.0
+    assert result.simulation is None
 
 
 def test_observers_hear_every_stage_and_backtrack():

@@ -7,10 +7,12 @@ from importlib.metadata import entry_points
 import fake_plugin
 import pytest
 
-from tampkit import hookimpl
+from tampkit import hookimpl, testing
 from tampkit.components import ComponentKind
+from tampkit.model import Stage
 from tampkit.plugins import PluginHost, PluginLoadError
 from tampkit.registry import ComponentRegistry, UnknownComponentError
+from tampkit.results import RunStatus
 
 BUILT_IN = {ep.name for ep in entry_points(group="tampkit")}
 
@@ -24,8 +26,19 @@ def test_built_in_plugins_load_through_entry_points_like_any_other():
 
 
 def test_only_variable_selects_plugins(monkeypatch):
-    monkeypatch.setenv("TAMPKIT_PLUGINS", "nothing-by-this-name")
+    monkeypatch.setenv("TAMPKIT_PLUGINS", "none")
     assert PluginHost.load().plugins() == []
+    monkeypatch.setenv("TAMPKIT_PLUGINS", "kde")
+    assert [p.name for p in PluginHost.load().plugins()] == ["kde"]
+
+
+@pytest.mark.parametrize("variable", ["TAMPKIT_PLUGINS", "TAMPKIT_DISABLE_PLUGINS"])
+def test_a_plugin_variable_naming_no_installed_plugin_is_a_load_error_with_the_installed_ones(monkeypatch, variable):
+    monkeypatch.setenv(variable, "kde,bfgz")
+    with pytest.raises(
+        PluginLoadError, match=rf"{variable} names bfgz, which no installed plugin is \(installed: .*bfgs"
+    ):
+        PluginHost.load()
 
 
 def test_disable_variable_blocks_plugins(monkeypatch):
@@ -68,6 +81,33 @@ def test_registry_names_the_plugin_of_each_component_and_refuses_duplicates():
     registry.add(ComponentKind.SIMULATOR, "x", object)
     with pytest.raises(ValueError, match="registered twice"):
         registry.add(ComponentKind.SIMULATOR, "x", object)
+
+
+class _SecondBfgs:
+    """A plugin that registers a name a built-in plugin has."""
+
+    @hookimpl
+    def tampkit_register_components(self, registry):
+        registry.add(ComponentKind.GEOMETRY_OPTIMISER, "bfgs", object)
+
+
+def test_a_plugin_registering_a_taken_name_is_a_load_error_naming_both_plugins():
+    taken = r"'second'.*registered twice \(bfgs and second\).*DISABLE_PLUGINS=second"
+    with pytest.raises(PluginLoadError, match=taken):
+        PluginHost.load(extra_plugins=[("second", _SecondBfgs())])
+
+
+def test_a_component_without_its_kinds_methods_is_a_load_error():
+    class Hollow:
+        @hookimpl
+        def tampkit_register_components(self, registry):
+            registry.add(ComponentKind.GEOMETRY_OPTIMISER, "hollow", lambda context: object())
+
+    overrides = ["+robot=kuka", "+scene=tray_a", "optimiser.name=hollow"]
+    result = testing.run(overrides, plugins={"hollow": Hollow()})
+    assert result.status is RunStatus.ERROR and result.reason.stage is Stage.SETUP
+    expected = "optimiser 'hollow' from plugin 'hollow' built a object, which lacks the methods of GeometryOptimiser"
+    assert expected in result.reason.message
 
 
 def test_unknown_component_lists_the_available_ones():

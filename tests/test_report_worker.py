@@ -2,20 +2,19 @@
 
 from __future__ import annotations
 
+import os
 import sys
 
 import fake_plugin
 import numpy as np
 import pytest
 from fake_plugin import FAKE_OVERRIDES
-from omegaconf import OmegaConf
 from PIL import Image
 from tampkit_plugins.report import client
 from tampkit_plugins.report.heatmaps import plan_heatmaps
 from tampkit_plugins.report.pictures import draw_plan
 
 from tampkit import hookimpl, testing
-from tampkit.loading import scene_from_config
 from tampkit.results import RunStatus, StageReport
 
 
@@ -37,7 +36,7 @@ def _stop_worker() -> None:
 def test_the_worker_draws_the_same_pictures_as_this_process(tmp_path, fresh_worker):
     overrides = [*FAKE_OVERRIDES, "output.heatmaps=true", "output.animation=false"]
     result = testing.run(overrides, plugins={"fake": fake_plugin}, output_dir=tmp_path / "worker")
-    scene = scene_from_config(OmegaConf.to_container(testing.compose(overrides).scene))
+    scene = testing.scene(overrides)
     heatmaps = plan_heatmaps(fake_plugin.FakePredicates(None), scene, result.geometric_plan, result.symbolic_plan)
     here = draw_plan(scene, result.geometric_plan, tmp_path / "here", heatmaps)
     assert [p.name for p in here] == sorted(p.name for p in (tmp_path / "worker" / "pictures").iterdir())
@@ -105,3 +104,9 @@ def test_a_failed_run_draws_nothing_and_leaves_the_worker_idle(tmp_path, fresh_w
     assert result.geometric_plan is None
     assert not (tmp_path / "pictures").exists() and not (tmp_path / "plan.html").exists()
     assert client._current.alive  # for the next run of the process
+
+
+def test_the_worker_runs_at_a_lower_priority_than_the_run(tmp_path, fresh_worker):
+    testing.run(FAKE_OVERRIDES, plugins={"fake": fake_plugin}, output_dir=tmp_path)
+    ours = os.getpriority(os.PRIO_PROCESS, 0)
+    assert os.getpriority(os.PRIO_PROCESS, client._current.process.pid) == min(ours + client.WORKER_NICENESS, 19)

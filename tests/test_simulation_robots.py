@@ -124,6 +124,16 @@ def test_justin_executes_a_two_cup_tray_plan_of_the_ompl_planner() -> None:
     for name in ("cup1", "cup2"):
         planned, simulated = motion.plan.steps[-1].state[name].position, result.states[-1][name].position
         assert max(abs(a - b) for a, b in zip(planned, simulated, strict=True)) < 0.02
+    # the robot track: at the end of each grasp a tool holds the cup as the grasp says
+    track = result.robot_track
+    assert track is not None and set(track.links) >= {arm.tool_link for arm in robot.arms}
+    for index, step in enumerate(motion.plan.steps):
+        if step.primitive.kind is PrimitiveKind.GRASP:
+            sample = int(np.searchsorted(track.times, result.step_starts[index + 1])) - 1
+            cups = result.tracks[step.action.args[0]]
+            cup = cups.poses[cups.times.index(track.times[sample])].position
+            gaps = [np.linalg.norm(track.positions[sample, track.links.index(a.tool_link)] - cup) for a in robot.arms]
+            assert abs(min(gaps) - np.linalg.norm(step.grasp.object_in_tool.position)) < 0.02
 
 
 def test_trajectories_of_the_ompl_planner_that_drive_the_gripper_execute_cleanly() -> None:

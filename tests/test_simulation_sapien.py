@@ -44,6 +44,7 @@ def test_an_identical_cup_nests_with_its_bottom_above_the_lower_cups_bottom() ->
     assert upper[2] - lower[2] == pytest.approx(0.03, abs=0.005)
     assert np.hypot(upper[0] - lower[0], upper[1] - lower[1]) < 0.005
     assert lower[2] == pytest.approx(sim_plans.TRAY_TOP, abs=0.002)
+    assert result.robot_track is None and len(result.step_starts) == len(plan.steps)  # objects moved alone
 
 
 def test_the_cup_profile_tapers_so_that_the_nest_offset_holds() -> None:
@@ -68,6 +69,19 @@ def test_a_good_plan_passes_with_the_arm_and_returns_states_and_tracks() -> None
     heights = [p.position[2] for p in track.poses]
     assert max(heights) > sim_plans.TRAY_TOP + 0.1
     assert result.tracks["table"].poses[0] == result.tracks["table"].poses[-1]
+    robot_track = result.robot_track
+    assert robot_track is not None and 10 < len(robot_track.times) < len(track.times) / 2  # sampled less often
+    assert set(robot_track.times) <= set(track.times) and robot_track.times[-1] == track.times[-1]
+    assert robot_track.positions.shape == (len(robot_track.times), len(robot_track.links), 3)
+    assert robot_track.parents[0] == -1 and all(0 <= p < i for i, p in enumerate(robot_track.parents) if i)
+    starts = result.step_starts
+    assert len(starts) == len(plan.steps) and starts[0] > 0.0 and list(starts) == sorted(set(starts))
+    # the tool keeps its hold on cup2 from the end of its grasp (step 4) to its release (step 6)
+    tool = robot_track.links.index(robot.arms[0].tool_link)
+    cup2 = dict(zip(track.times, track.poses, strict=True))
+    held = [i for i, t in enumerate(robot_track.times) if starts[4] <= t <= starts[5]]
+    gaps = [np.linalg.norm(robot_track.positions[i, tool] - cup2[robot_track.times[i]].position) for i in held]
+    assert held and max(gaps) - min(gaps) < 0.01 and max(gaps) < 0.12
 
 
 def test_a_friction_grasp_and_an_attached_grasp_both_carry_the_cup() -> None:

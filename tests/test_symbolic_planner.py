@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import gc
+import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -18,8 +21,8 @@ from tampkit_plugins.fast_downward import PLANNER
 from tampkit_plugins.fast_downward import client as client_module
 from tampkit_plugins.fast_downward.client import PlannerClient, worker
 from tampkit_plugins.fast_downward.compile import constrained
-from tampkit_plugins.fast_downward.domain import domains
-from tampkit_plugins.fast_downward.downward import FAST_DOWNWARD, server
+from tampkit_plugins.fast_downward.domain import DomainCache, domains
+from tampkit_plugins.fast_downward.downward import FAST_DOWNWARD, Workspace, server
 from tampkit_plugins.fast_downward.params import FastDownwardParams
 from tampkit_plugins.fast_downward.planner import FastDownwardPlanner
 
@@ -241,6 +244,7 @@ def test_no_files_are_left_in_the_working_directory(
         ("(above cup9 tray)", "'cup9'"),
         ("(forall (?x - mug) (above ?x tray))", "'mug'"),
         ("(above cup1)", "2 argument"),
+        ("(above tray cup1)", "'above' takes a cup here, but 'tray' is a tray"),
     ],
 )
 def test_a_bad_goal_is_an_input_error_naming_the_culprit(planner: FastDownwardPlanner, goal: str, culprit: str) -> None:
@@ -338,10 +342,40 @@ def test_bad_input_found_by_the_worker_is_raised_by_plan() -> None:
         client().plan(SymbolicPlanRequest(problem(1, NO_CUP_ON_TABLE, atoms=("(touching cup1 ghost)",))))
 
 
+def _children(parent: int) -> list[int]:
+    """The live (not zombie) processes whose parent is ``parent``."""
+    found = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        with contextlib.suppress(OSError):
+            fields = stat.read_text().rpartition(")")[2].split()
+            if int(fields[1]) == parent and fields[0] != "Z":
+                found.append(int(stat.parent.name))
+    return found
+
+
+def _environment(pid: int) -> dict[str, str]:
+    """The environment process ``pid`` started with."""
+    pairs = Path(f"/proc/{pid}/environ").read_bytes().split(b"\0")
+    return dict(pair.decode().split("=", 1) for pair in pairs if b"=" in pair)
+
+
+def _alive(pids: list[int]) -> list[int]:
+    """Those of ``pids`` that still run (not zombies)."""
+    alive = []
+    for pid in pids:
+        with contextlib.suppress(OSError):
+            if Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()[0] != "Z":
+                alive.append(pid)
+    return alive
+
+
 def test_a_killed_worker_is_a_typed_failure_and_the_next_call_starts_a_new_one() -> None:
     planner = client(FastDownwardParams(time_limit=20))
     solve(planner, problem(1, NO_CUP_ON_TABLE))
     process = worker().process
+    servers = _children(process.pid)
+    files = Path(_environment(process.pid)["TAMPKIT_FD_WORKSPACE"])
+    assert files.is_dir()
     threading.Timer(0.5, process.kill).start()
     result = planner.plan(SymbolicPlanRequest(problem(40, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")))
     assert result.status is StageStatus.FAILED and result.failure is not None
@@ -349,6 +383,8 @@ def test_a_killed_worker_is_a_typed_failure_and_the_next_call_starts_a_new_one()
     assert "ended (killed by SIGKILL)" in result.failure.message
     assert moves(solve(planner, problem(1, NO_CUP_ON_TABLE))) == ["(move cup1 tray)"]
     assert worker().process.pid != process.pid
+    assert servers and not _alive(servers)  # its fork servers (and their planner runs) went with it
+    assert not files.exists()  # and its files, which a killed worker cannot remove itself
 
 
 def test_a_worker_that_does_not_answer_is_stopped_within_the_time_bound(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -356,13 +392,14 @@ def test_a_worker_that_does_not_answer_is_stopped_within_the_time_bound(monkeypa
     planner = client(FastDownwardParams(time_limit=0.5))
     solve(planner, problem(1, NO_CUP_ON_TABLE))
     process = worker().process
+    servers = _children(process.pid)
     process.send_signal(signal.SIGSTOP)
     start = time.perf_counter()
     result = planner.plan(SymbolicPlanRequest(problem(1, NO_CUP_ON_TABLE)))
     assert time.perf_counter() - start < 3.0
     assert result.failure is not None and result.failure.reason == "planner_error"
     assert "no answer within 1.0 s" in result.failure.message
-    assert process.poll() is not None
+    assert process.poll() is not None and servers and not _alive(servers)
 
 
 def test_the_main_process_never_imports_unified_planning_and_the_worker_ends_with_it(tmp_path: Path) -> None:
@@ -462,3 +499,25 @@ def test_a_collected_planner_closes_its_session_with_the_next_message() -> None:
     assert session in client_module._closed
     solve(client(), problem(1, NO_CUP_ON_TABLE))
     assert session not in client_module._closed
+
+
+def test_a_domain_file_rewritten_under_its_old_modification_time_is_parsed_again(tmp_path):
+    path = tmp_path / "cups.pddl"
+    path.write_text((resources.config_dir() / "domain" / "cups.pddl").read_text())
+    cache = DomainCache()
+    first = cache.domain(path)
+    before = path.stat()
+    path.write_text(path.read_text().replace("(:action move", "(:action shift"))  # as cp -p or tar restore it
+    os.utime(path, ns=(before.st_atime_ns, before.st_mtime_ns))
+    assert cache.domain(path) is not first and cache.domain(path) is cache.domain(path)
+
+
+def test_the_workspace_never_gives_two_domains_one_file_even_after_its_directory_went(tmp_path):
+    workspace = Workspace()
+    for domain in ("(domain a)", "(domain b)"):
+        workspace.prepare(domain, "(problem)")
+    shutil.rmtree(workspace.path)  # a temporary-files cleaner removed it: both are written again
+    for domain in ("(domain a)", "(domain b)", "(domain a)"):
+        name, _ = workspace.prepare(domain, "(problem)")
+        assert (workspace.path / name).read_text() == domain
+    workspace.remove()

@@ -4,7 +4,7 @@ name: ompl
 params:
   planner: RRTConnect
   time_limit: 1.0        # seconds per free motion
-  simplify_time: 0.02    # seconds of path shortcutting per motion
+  simplify_time: 1.0     # safety net on shortcutting per motion (the shortcuts count decides)
   shortcuts: 10          # deterministic shortcut attempts per path
   via_height: 0.12       # metres above the higher end for the via points tried before OMPL
   clearance: 0.01        # metres kept, where possible, from the obstacles a motion does not handle

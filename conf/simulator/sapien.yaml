@@ -5,6 +5,6 @@
 # Main keys: timestep (while the robot knocks an object), object_timestep (while it touches one or
 # objects move), robot_timestep (while only the robot moves), solver_position_iterations, friction,
 # grasp (friction | attach), nest_offset, position_tolerance, max_tilt, fall_drop,
-# contact_interval, settle_max_seconds, track_interval.
+# contact_interval, settle_max_seconds, track_interval, robot_track_interval (the animation's robot).
 name: sapien
 params: {}

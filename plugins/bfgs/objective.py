@@ -21,7 +21,7 @@ import numpy.typing as npt
 from tampkit_plugins.bfgs.contact import ContactPairs
 
 from tampkit.components import PredicateEvaluation, PredicateModel
-from tampkit.features import TRANSLATION, UNARY_POSITION, pair_features, unary_features
+from tampkit.features import PAIR_SIZE, TRANSLATION, UNARY_POSITION, pair_features, unary_features
 from tampkit.model import Literal, Pose, WorldObject
 
 FloatArray = npt.NDArray[np.float64]
@@ -53,7 +53,7 @@ class LiteralGroup:
     @property
     def varying(self) -> slice:
         """The feature columns the search moves: T for a pair predicate, the position for a unary one."""
-        return TRANSLATION if self.base.shape[1] > 10 else UNARY_POSITION
+        return TRANSLATION if self.base.shape[1] == PAIR_SIZE else UNARY_POSITION
 
 
 @dataclass(frozen=True)
@@ -141,7 +141,7 @@ class Objective:
 
     def _varying(self, group: LiteralGroup, positions: FloatArray) -> FloatArray:
         """The literals' varying feature columns at ``positions``: T for pairs, the position for unary ones."""
-        if group.base.shape[1] > 10:
+        if group.base.shape[1] == PAIR_SIZE:
             varying: FloatArray = positions[group.first] - positions[group.second]
             return varying
         unary: FloatArray = positions[group.first]
@@ -210,7 +210,7 @@ class Objective:
             grad = grad + mask_grad
             total -= float(log_terms.sum() + log_mask.sum())
             np.add.at(gradient, group.first, -grad)
-            if group.base.shape[1] > 10:
+            if group.base.shape[1] == PAIR_SIZE:
                 np.add.at(gradient, group.second, grad)
         penetration, penetration_grad = self.contacts.penalty(positions)
         total += self.penetration_weight * penetration

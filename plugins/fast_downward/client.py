@@ -32,7 +32,9 @@ from __future__ import annotations
 
 import itertools
 import os
+import shutil
 import signal
+import subprocess
 import tempfile
 import threading
 import time
@@ -42,11 +44,20 @@ from dataclasses import replace
 from pathlib import Path
 
 from tampkit_plugins.fast_downward.params import PlannerParams
-from tampkit_plugins.fast_downward.protocol import Close, FrameReader, Open, Plan, Reply, frame, write
+from tampkit_plugins.fast_downward.protocol import (
+    WORKSPACE_VARIABLE,
+    Close,
+    FrameReader,
+    Open,
+    Plan,
+    Reply,
+    frame,
+    write,
+)
 from tampkit_plugins.fast_downward.results import planner_failure
 
 from tampkit import resources
-from tampkit.child_processes import start_module, stop_own_process
+from tampkit.child_processes import kill_group, start_module, stop_process
 from tampkit.components import ComponentContext, StageStatus, SymbolicPlanRequest, SymbolicPlanResult, SymbolicProblem
 from tampkit.errors import InputError
 from tampkit.model import SymbolicState
@@ -76,7 +87,14 @@ class Worker:
 
     def __init__(self) -> None:
         self._stderr = tempfile.TemporaryFile()  # noqa: SIM115  (open as long as the worker lives)
-        self.process = start_module(WORKER_MODULE, self._stderr, cwd=tempfile.gettempdir())
+        workspace = tempfile.mkdtemp(prefix="tampkit-fd-")
+        self.process = start_module(
+            WORKER_MODULE,
+            self._stderr,
+            cwd=tempfile.gettempdir(),
+            own_group=True,
+            environment={WORKSPACE_VARIABLE: workspace},
+        )
         assert self.process.stdin is not None and self.process.stdout is not None
         os.set_blocking(self.process.stdin.fileno(), False)
         self.owner = os.getpid()
@@ -86,7 +104,7 @@ class Worker:
         self._answered = False
         self._seq = itertools.count()
         self._replies: dict[int, Reply] = {}
-        self._finalizer = weakref.finalize(self, stop_own_process, self.process, self.owner, 2.0)
+        self._finalizer = weakref.finalize(self, _stop_worker, self.process, self.owner, workspace)
 
     @property
     def alive(self) -> bool:
@@ -130,9 +148,9 @@ class Worker:
             self._replies[reply.seq] = reply
 
     def _lost(self, what: str, hung: bool = False) -> WorkerLost:
-        """Stop the process (kill it if it ``hung``); the error saying what happened."""
-        if hung:
-            self.process.kill()
+        """Kill the process (it ``hung``, or it ended) and whatever it started
+        (its fork servers and their planner runs); the error saying what happened."""
+        kill_group(self.process, grace=0.0 if hung else 1.0)
         self._finalizer()
         code = self.process.returncode
         if hung:
@@ -145,6 +163,14 @@ class Worker:
         self._stderr.seek(max(0, self._stderr.tell() - LOG_CHARACTERS))
         log = self._stderr.read().decode(errors="replace")
         return WorkerLost(f"{what}; the next call starts a new one", log)
+
+
+def _stop_worker(process: subprocess.Popen[bytes], owner: int, workspace: str) -> None:
+    """Stop the worker (unless this is a fork of its ``owner``) and remove its
+    workspace, which it cannot do itself when it was killed."""
+    if owner == os.getpid():
+        stop_process(process, grace=2.0)
+        shutil.rmtree(workspace, ignore_errors=True)
 
 
 _current: Worker | None = None
@@ -195,6 +221,11 @@ class PlannerClient:
         """The planner for one run: the scene's movable objects may be marked
         ``(movable x)``, and the configured domain is checked against the scene."""
         params = params_type(**context.params)
+        if not params.time_limit > 0 or not params.memory_limit_mb > 0:
+            raise InputError(
+                f"planner.params: time_limit={params.time_limit} and memory_limit_mb={params.memory_limit_mb}"
+                " must be positive"
+            )
         check = None
         if params.domain:
             try:

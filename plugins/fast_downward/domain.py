@@ -187,16 +187,18 @@ def _written(model: Problem) -> DomainText:
 
 
 class DomainCache:
-    """Parsed PDDL domains by file, re-read when the file changes."""
+    """Parsed PDDL domains by file, re-read when the file changes (its
+    modification time in nanoseconds or its size)."""
 
     def __init__(self) -> None:
-        self._domains: dict[Path, tuple[float, Domain]] = {}
+        self._domains: dict[Path, tuple[tuple[int, int], Domain]] = {}
 
     def domain(self, path: Path) -> Domain:
         """The domain of ``path``; :class:`InputError` with the file and line
         when it cannot be read, parsed or used."""
         try:
-            stamp = path.stat().st_mtime
+            status = path.stat()
+            stamp = (status.st_mtime_ns, status.st_size)
         except OSError as error:
             raise InputError(f"domain file {path}: {error.strerror}") from None
         cached = self._domains.get(path)

@@ -40,6 +40,7 @@ from typing import Any
 from tampkit_plugins.fast_downward.domain import DomainText
 from tampkit_plugins.fast_downward.evaluate import Step
 from tampkit_plugins.fast_downward.pddl import read_plan
+from tampkit_plugins.fast_downward.protocol import WORKSPACE_VARIABLE
 
 from tampkit.child_processes import stop_process
 
@@ -208,12 +209,15 @@ def server(toolchain: Toolchain) -> ForkServer:
 
 
 class Workspace:
-    """The directory where this process's calls write their files; removed
-    when this is collected or the interpreter exits."""
+    """The directory where this process's calls write their files
+    (``$TAMPKIT_FD_WORKSPACE``, else a new temporary one); removed when this
+    is collected or the interpreter exits."""
 
     def __init__(self) -> None:
-        self.path = Path(tempfile.mkdtemp(prefix="tampkit-fd-"))
+        given = os.environ.get(WORKSPACE_VARIABLE)
+        self.path = Path(given) if given else Path(tempfile.mkdtemp(prefix="tampkit-fd-"))
         self._domains: dict[str, str] = {}
+        self._written = 0
         self.remove = weakref.finalize(self, shutil.rmtree, self.path, ignore_errors=True)
 
     def prepare(self, domain: str, problem: str) -> tuple[str, str]:
@@ -222,7 +226,8 @@ class Workspace:
         self.path.mkdir(exist_ok=True)
         name = self._domains.get(domain)
         if name is None or not (self.path / name).is_file():
-            name = f"domain{len(self._domains)}.pddl"
+            self._written += 1
+            name = f"domain{self._written}.pddl"  # a new name each time: no two domains share one
             (self.path / name).write_text(domain)
             self._domains[domain] = name
         for stale in self.path.glob("sas_plan*"):

@@ -41,10 +41,12 @@ class Node:
 
     @property
     def is_list(self) -> bool:
+        """Whether this is a parenthesised list rather than a token."""
         return self.items is not None
 
     @property
     def word(self) -> str:
+        """The token's text in lower case (PDDL is case-insensitive)."""
         return self.start.text.lower()
 
 
@@ -169,9 +171,12 @@ class GoalTranslator:
             raise self._fail(head, f"unknown predicate {name!r} (the domain has: {known})")
         if len(terms) != fluent.arity:
             raise self._fail(head, f"predicate {name!r} takes {fluent.arity} argument(s), got {len(terms)}")
-        for term, param in zip(terms, fluent.signature, strict=True):
+        for arg, term, param in zip(args, terms, fluent.signature, strict=True):
             if isinstance(term, upm.Object) and not _is_subtype(term.type, param.type):
-                return self.em.FALSE()
+                if not arg.word.startswith("?"):  # an object named in the goal: a mistake
+                    wanted, given = (getattr(t, "name", t) for t in (param.type, term.type))
+                    raise self._fail(arg, f"{name!r} takes a {wanted} here, but {arg.word!r} is a {given}")
+                return self.em.FALSE()  # a quantified variable's object of another type: false, as if absent
         return fluent(*terms)  # type: ignore[no-any-return]
 
     def _quantified(self, word: str, declaration: Node, body: Node, env: dict[str, Binding]) -> FNode:

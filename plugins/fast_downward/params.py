@@ -51,8 +51,11 @@ class FastDownwardParams(PlannerParams):
 class SymkParams(PlannerParams):
     """SymK's top-k search: each SymK run enumerates up to
     ``number_of_plans`` plans with distinct action multisets, cheapest first;
-    when none of them is new, four times as many, up to ``max_plans``."""
+    when none of them is new, four times as many, up to ``max_plans``. The
+    search is forward (``symk_fw``): the bidirectional one picks each step's
+    direction by how long the last ones took, so on a busy machine the same
+    problem could give other plans."""
 
     number_of_plans: int = 16
     max_plans: int = 64
-    search: str = "symk_bd(plan_selection=unordered(num_plans={number_of_plans},dump_plans=true))"
+    search: str = "symk_fw(plan_selection=unordered(num_plans={number_of_plans},dump_plans=true))"

@@ -21,6 +21,10 @@ from typing import IO, Any
 
 from tampkit.components import SymbolicPlanRequest, SymbolicPlanResult, SymbolicProblem
 
+WORKSPACE_VARIABLE = "TAMPKIT_FD_WORKSPACE"
+"""The directory a planner worker's calls write their files in, made (and
+removed, however the worker ends) by the process that starts the worker."""
+
 _LENGTH = struct.Struct(">I")
 
 

@@ -23,9 +23,11 @@ class Confusion:
 
     @property
     def errors(self) -> int:
+        """The misclassified examples: false negatives and false positives."""
         return self.fn + self.fp
 
     def to_dict(self) -> dict[str, int]:
+        """The four counts by their usual names, for JSON."""
         return {"tp": self.tp, "fn": self.fn, "fp": self.fp, "tn": self.tn}
 
 

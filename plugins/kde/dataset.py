@@ -19,6 +19,9 @@ import numpy.typing as npt
 from tampkit.errors import InputError
 from tampkit.features import PAIR_SIZE, UNARY_SIZE
 
+DATA_DIR = Path(__file__).parent / "data"
+"""Where the bundled datasets are (``python -m tampkit_plugins.kde.generate`` writes them)."""
+
 FloatArray = npt.NDArray[np.float64]
 
 PAIR_COLUMNS = (

@@ -25,13 +25,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from tampkit_plugins.kde.dataset import LabelledDataset, save_dataset
+from tampkit_plugins.kde.dataset import DATA_DIR, LabelledDataset, save_dataset
 from tampkit_plugins.kde.labelling import CONTACT_GAP, NEST_RISE, RULES, Body, centre_over, interpenetrate
 
 from tampkit.features import object_pair_features
 from tampkit.model import Pose, Shape, WorldObject
 
-DATA_DIR = Path(__file__).parent / "data"
 MANIFEST = "datasets.json"
 
 TABLE = WorldObject("table", "table", (1.0, 0.8, 0.72))

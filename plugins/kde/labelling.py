@@ -59,6 +59,7 @@ class Body:
 
     @property
     def radius(self) -> float:
+        """The largest radius that fits inside the footprint."""
         return min(self.half_x, self.half_y)
 
 

@@ -12,8 +12,7 @@ import numpy.typing as npt
 from tampkit_plugins.kde.classifier import KdeClassifier
 from tampkit_plugins.kde.conditional import ConditionalEvaluator, ExampleGroups
 from tampkit_plugins.kde.crossval import choose_bandwidth
-from tampkit_plugins.kde.dataset import LabelledDataset, feature_columns, load_dataset
-from tampkit_plugins.kde.generate import DATA_DIR
+from tampkit_plugins.kde.dataset import DATA_DIR, LabelledDataset, feature_columns, load_dataset
 from tampkit_plugins.kde.params import KdeParams, LearnedPredicateParams
 
 from tampkit import resources
@@ -72,7 +71,10 @@ def learn_predicate(name: str, params: LearnedPredicateParams, threshold: float)
     weights = _weights(name, params, signature.feature_size)
     weighted = LabelledDataset(dataset.positives * weights, dataset.negatives * weights)
     if params.bandwidth is None:
-        bandwidth = choose_bandwidth(weighted, params.bandwidth_candidates, threshold)
+        candidates = list(params.bandwidth_candidates)
+        if not candidates or not all(np.isfinite(h) and h > 0 for h in candidates):
+            raise InputError(f"{where}.bandwidth_candidates={candidates}: name one or more positive bandwidths")
+        bandwidth = choose_bandwidth(weighted, candidates, threshold)
     elif params.bandwidth > 0:
         bandwidth = params.bandwidth
     else:

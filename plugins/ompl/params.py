@@ -4,6 +4,31 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from tampkit.errors import InputError
+
+_POSITIVE = (
+    "time_limit",
+    "simplify_time",
+    "resolution",
+    "straight_steps",
+    "ik_seeds",
+    "velocity_scale",
+    "transit_velocity_scale",
+    "straight_speed",
+    "approach_distance",
+    "lift_distance",
+)
+_NOT_NEGATIVE = (
+    "shortcuts",
+    "planner_range",
+    "via_height",
+    "held_margin",
+    "gripper_time",
+    "clearance",
+    "nest_clearance",
+    "nest_alignment",
+)
+
 
 @dataclass
 class OmplParams:
@@ -24,7 +49,8 @@ class OmplParams:
     ``lift_distance`` vertically, in ``straight_steps`` Cartesian steps.
     Before planning a free motion, the planner tries via points with the tool
     ``via_height`` metres above the higher end (midway, above the goal, above
-    both ends; 0: never). A free path through via points that takes more than
+    the start, above both ends; above the start first where the motion rises;
+    0: never). A free path through via points that takes more than
     ``via_detour`` times as long as the straight motion would (a wrist turned
     over to reach above the start) is kept only where OMPL's path is no quicker.
     Free motions move each joint at up to ``transit_velocity_scale`` of its
@@ -80,3 +106,21 @@ class OmplParams:
     clearance: float = 0.01
     nest_clearance: float = 0.005
     nest_alignment: float = 0.01
+
+
+def check_params(params: OmplParams) -> None:
+    """Raise :class:`InputError` naming the first ``motion.params`` value out of its range."""
+    for name in _POSITIVE:
+        if not getattr(params, name) > 0:
+            raise InputError(f"motion.params.{name}={getattr(params, name)}: must be positive")
+    for name in _NOT_NEGATIVE:
+        if not getattr(params, name) >= 0:
+            raise InputError(f"motion.params.{name}={getattr(params, name)}: must be 0 or more")
+    if not params.via_detour >= 1:
+        raise InputError(f"motion.params.via_detour={params.via_detour}: must be 1 or more")
+    if not 0 <= params.side_grasp_height <= 1:
+        raise InputError(f"motion.params.side_grasp_height={params.side_grasp_height}: must lie in [0, 1]")
+    if any(not depth >= 0 for depth in params.top_grasp_depths):
+        raise InputError(f"motion.params.top_grasp_depths={params.top_grasp_depths}: must be 0 or more")
+    if not (params.top_grasp_yaws and params.top_grasp_depths) and not params.side_grasps:
+        raise InputError("motion.params: top_grasp_yaws, top_grasp_depths and side_grasps leave no grasp to try")

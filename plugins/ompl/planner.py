@@ -24,7 +24,7 @@ import numpy as np
 from tampkit_plugins.ompl.arm import Arm, IkOutcome
 from tampkit_plugins.ompl.collision import CollisionChecker, HeldObject, Obstacle, object_solid, scene_obstacles
 from tampkit_plugins.ompl.grasps import GraspCandidate, side_grasps, top_grasps
-from tampkit_plugins.ompl.params import OmplParams
+from tampkit_plugins.ompl.params import OmplParams, check_params
 from tampkit_plugins.ompl.planning import JointSpacePlanner, check_planner_name
 from tampkit_plugins.ompl.robot_model import FloatArray, check_robot_spec, load_robot_model
 from tampkit_plugins.ompl.transforms import matrix_pose, pose_matrix
@@ -35,14 +35,6 @@ from tampkit.model import Failure, GeometricPlan, GeometricStep, Grasp, Pose, Pr
 
 GRASP_BATCH = 4
 """How many grasp candidates get their IK solved together (in the candidates' order)."""
-
-
-class StepFailure(Exception):
-    """Carries a :class:`Failure` out of the nested step planning (caught in :meth:`OmplMotionPlanner.plan`)."""
-
-    def __init__(self, failure: Failure) -> None:
-        super().__init__(failure.message)
-        self.failure = failure
 
 
 def _failure(reason: str, message: str, **details: Any) -> Failure:
@@ -98,9 +90,8 @@ class OmplMotionPlanner:
     """Plans a run's motions with OMPL for its robot and scene (see the module docstring)."""
 
     def __init__(self, context: ComponentContext) -> None:
-        from ompl import util as ou
-
         self.params = OmplParams(**context.params)
+        check_params(self.params)
         check_planner_name(self.params.planner)
         if context.robot is None:
             raise InputError("motion=ompl needs a robot: add +robot=kuka or +robot=justin")
@@ -118,7 +109,6 @@ class OmplMotionPlanner:
             fixed = {j: v for other in others for j, v in zip(other.joints, other.home, strict=True)}
             self.arms.append(Arm.of(self.model, spec, base, {**fixed, **self.params.fixed_joints}))
         self._check_base()
-        ou.setLogLevel(ou.LOG_ERROR)
         _seed_ompl(context.seed)
         self.rng = np.random.default_rng(context.seed)
         self.paths = JointSpacePlanner(
@@ -155,42 +145,49 @@ class OmplMotionPlanner:
         self._holding: dict[tuple[object, ...], CollisionChecker] = {}
         self._supports = self._surfaces(plan)
         steps: list[GeometricStep] = []
-        try:
-            for index, step in enumerate(plan.steps):
-                if self._deadline.expired:
-                    return MotionResult(
-                        StageStatus.TIMEOUT,
-                        failure=_failure("timeout", f"the run's time ran out at step {index}", step=index),
-                    )
-                steps.append(self._step(plan, index, step, poses))
-                poses = dict(step.state.poses)
-        except StepFailure as stop:
-            return MotionResult(StageStatus.FAILED, failure=stop.failure)
+        for index, step in enumerate(plan.steps):
+            if self._deadline.expired:
+                return MotionResult(
+                    StageStatus.TIMEOUT,
+                    failure=_failure("timeout", f"the run's time ran out at step {index}", step=index),
+                )
+            planned = self._step(plan, index, step, poses)
+            if isinstance(planned, Failure):
+                return MotionResult(StageStatus.FAILED, failure=planned)
+            steps.append(planned)
+            poses = dict(step.state.poses)
         return MotionResult(StageStatus.OK, plan=plan.with_steps(steps))
 
-    def _step(self, plan: GeometricPlan, index: int, step: GeometricStep, poses: dict[str, Pose]) -> GeometricStep:
+    def _step(
+        self, plan: GeometricPlan, index: int, step: GeometricStep, poses: dict[str, Pose]
+    ) -> GeometricStep | Failure:
+        """``step`` with its grasp and trajectory, or why it cannot be done."""
         kind = step.primitive.kind
         if kind is PrimitiveKind.NONE:
             return step
-        try:
-            name = step.action.args[step.primitive.object_arg]
-        except IndexError:
-            raise StepFailure(
-                _failure(
-                    "bad_step", f"step {index} ({step.action}) has no argument {step.primitive.object_arg}", step=index
-                )
-            ) from None
+        if not 0 <= step.primitive.object_arg < len(step.action.args):
+            return _failure(
+                "bad_step", f"step {index} ({step.action}) has no argument {step.primitive.object_arg}", step=index
+            )
+        name = step.action.args[step.primitive.object_arg]
         if kind is PrimitiveKind.GRASP:
-            grasp, trajectory = self._grasp(plan, index, name, poses)
+            grasped = self._grasp(plan, index, name, poses)
+            if isinstance(grasped, Failure):
+                return grasped
+            grasp, trajectory = grasped
             return replace(step, grasp=grasp, trajectory=trajectory)
         held = self._held
         if held is None or held.name != name:
             message = f"step {index} ({step.action}) needs {name} in the hand, but the hand holds {held and held.name}"
-            raise StepFailure(_failure("not_holding", message, step=index, object=name))
-        grasp = Grasp(name, matrix_pose(held.object_in_tool))
-        if kind is PrimitiveKind.MOVE:
-            return replace(step, grasp=grasp, trajectory=self._move(plan, index, held, poses))
-        return replace(step, grasp=grasp, trajectory=self._release(index, held, dict(step.state.poses)))
+            return _failure("not_holding", message, step=index, object=name)
+        moved = (
+            self._move(plan, index, held, poses)
+            if kind is PrimitiveKind.MOVE
+            else self._release(index, held, dict(step.state.poses))
+        )
+        if isinstance(moved, Failure):
+            return moved
+        return replace(step, grasp=Grasp(name, matrix_pose(held.object_in_tool)), trajectory=moved)
 
     # --- grasp ------------------------------------------------------------------
 
@@ -228,10 +225,13 @@ class OmplMotionPlanner:
         kin = arm.open
         return np.vstack([reference, arm.home, self.rng.uniform(kin.lower, kin.upper, size=(extra, len(reference)))])
 
-    def _grasp(self, plan: GeometricPlan, index: int, name: str, poses: dict[str, Pose]) -> tuple[Grasp, Trajectory]:
+    def _grasp(
+        self, plan: GeometricPlan, index: int, name: str, poses: dict[str, Pose]
+    ) -> tuple[Grasp, Trajectory] | Failure:
+        """The grasp of ``name`` at step ``index`` and the trajectory to it, or why there is none."""
         if self._held is not None:
             message = f"step {index}: grasping {name} while holding {self._held.name}"
-            raise StepFailure(_failure("hand_full", message, step=index, object=name))
+            return _failure("hand_full", message, step=index, object=name)
         object_matrix = pose_matrix(poses[name])
         problems: list[Failure] = []
         for arm in self._arms_for(object_matrix[:3, 3]):
@@ -276,7 +276,7 @@ class OmplMotionPlanner:
                         blocked_by=sorted(blocked),
                     )
                 )
-        raise StepFailure(_most_telling(problems))
+        return _most_telling(problems)
 
     def _try_grasp(
         self,
@@ -578,20 +578,20 @@ class OmplMotionPlanner:
         grow = self.params.nest_clearance
         return checker.with_obstacles(_grown(o, grow) if o.name in names else o for o in checker.obstacles)
 
-    def _move(self, plan: GeometricPlan, index: int, held: _Held, poses: dict[str, Pose]) -> tuple[Trajectory, Pose]:
-        """The carrying trajectory and where it leaves the object in the hand (its
-        planned pose, or a little above it where the hand lets go over a nest)."""
+    def _move(self, plan: GeometricPlan, index: int, held: _Held, poses: dict[str, Pose]) -> Trajectory | Failure:
+        """The trajectory that carries the held object to its placement at step
+        ``index`` (the lift, the free path and the lowering), or why there is none."""
         arm = held.arm
         start = self._q[arm.name]
         checker = self._holding_checker(plan, index, held)
         if not checker.valid(start)[0]:
-            raise StepFailure(self._start_in_collision(index, held.name, checker, start))
+            return self._start_in_collision(index, held.name, checker, start)
         placed = held.placements[index] if index in held.placements else self._placement(plan, index, held, start)
         if isinstance(placed, Failure):
-            raise StepFailure(placed)
+            return placed
         lift = held.lifts[index] if index in held.lifts else self._lift(plan, index, held, start, checker)
         if isinstance(lift, Failure):
-            raise StepFailure(lift)
+            return lift
         problems: list[Failure] = []
         transit = checker
         if checker.held_ignores:
@@ -602,7 +602,7 @@ class OmplMotionPlanner:
         checks = self._checkers(transit, held.name)
         path = self._free_path(index, held.name, arm, checks, lift[-1], placed.lowering[0], problems)
         if path is None:
-            raise StepFailure(problems[0])
+            return problems[0]
         self._q[arm.name] = placed.q
         held.retreat = placed.retreat
         closed = arm.spec.gripper_closed
@@ -616,12 +616,14 @@ class OmplMotionPlanner:
 
     # --- release ------------------------------------------------------------------
 
-    def _release(self, index: int, held: _Held, poses: dict[str, Pose]) -> Trajectory:
+    def _release(self, index: int, held: _Held, poses: dict[str, Pose]) -> Trajectory | Failure:
+        """The trajectory that lets the held object go and retreats (and, with more
+        than one arm, goes home), or why there is none."""
         params, arm = self.params, held.arm
         start = self._q[arm.name]
         checker = CollisionChecker(arm.open, scene_obstacles(self.scene, poses))
         if not checker.valid(start)[0]:
-            raise StepFailure(self._start_in_collision(index, held.name, checker, start))
+            return self._start_in_collision(index, held.name, checker, start)
         checks = self._checkers(checker, held.name)
         if held.retreat is not None and np.array_equal(held.retreat[0], start):
             path = held.retreat  # checked with the placement, in this state
@@ -630,17 +632,20 @@ class OmplMotionPlanner:
             retreat = self._straight(arm, checks, start, back)
             if retreat is None:
                 message = f"step {index}: the hand cannot retreat from {held.name}"
-                raise StepFailure(_failure("no_path", message, step=index, object=held.name, arm=arm.name))
+                return _failure("no_path", message, step=index, object=held.name, arm=arm.name)
             path = retreat[0]
         opened, closed = arm.spec.gripper_open, arm.spec.gripper_closed
         free, near = self._speeds(arm)
         waypoints = [(start, closed, near), *((q, opened, near) for q in path)]
         if len(self.arms) > 1:
-            # Every arm but the one in use is planned around at its home: go back there.
+            # Every arm but the one in use is planned around at its home: go back there,
+            # keeping the clearance from the cup just let go too (a hand that cuts a corner
+            # beside it knocks it over).
             problems: list[Failure] = []
-            home = self._free_path(index, held.name, arm, checks, path[-1], arm.home, problems)
+            away = self._checkers(checker, None)
+            home = self._free_path(index, held.name, arm, away, path[-1], arm.home, problems)
             if home is None:
-                raise StepFailure(problems[0])
+                return problems[0]
             waypoints += [(q, opened, free) for q in home[1:]]
         self._held = None
         self._q[arm.name] = waypoints[-1][0]
@@ -661,19 +666,20 @@ class OmplMotionPlanner:
         )
         return None if found is None else (found[0], found[1] == 0)
 
-    def _checkers(self, checker: CollisionChecker, name: str, rest: Pose | None = None) -> _Checkers:
-        """``checker`` and the same with the obstacles grown by ``clearance``, but ``name`` and
-        the surfaces objects stand on (:meth:`_surfaces`). Where the object in the hand moves
-        from or to ``rest`` (a straight lift or lowering), it keeps the clearance only from
-        the obstacles it is not within the clearance of there (the geometry put it there)."""
-        kept = {name, *self._supports}
+    def _checkers(self, checker: CollisionChecker, name: str | None, rest: Pose | None = None) -> _Checkers:
+        """``checker`` and the same with the obstacles grown by ``clearance``, but ``name`` (the
+        object the motion handles, if any) and the surfaces objects stand on (:meth:`_surfaces`).
+        Where the object in the hand moves from or to ``rest`` (a straight lift or lowering), it
+        keeps the clearance only from the obstacles it is not within the clearance of there (the
+        geometry put it there)."""
+        kept = {*self._supports} if name is None else {name, *self._supports}
 
         def padding() -> CollisionChecker:
             grow, margin = self.params.clearance, self.params.held_margin
             grown = [o if o.name in kept else _grown(o, grow) for o in checker.obstacles]
             if not checker.holds:
                 return checker.with_obstacles(grown)
-            near = None if rest is None else object_solid(self.scene.object(name), rest, shrink=-grow)
+            near = None if rest is None or name is None else object_solid(self.scene.object(name), rest, shrink=-grow)
             # The held object's solid is shrunk by held_margin: its obstacles grow by that too.
             held = [
                 o if o.name in kept or (near is not None and _overlaps(near, o)) else _grown(o, grow + margin)
@@ -749,20 +755,17 @@ class _SpeedLimit(NamedTuple):
     tool: float
 
 
-_OMPL_SEED: list[int] = []
-
-
 def _seed_ompl(seed: int) -> None:
-    """Seed OMPL's generator; OMPL takes a seed only before its first random number,
-    so later planners of the same process keep the first seed. The ompl 2.0.1 binding
-    offers no way to reseed a planner's samplers per call: each sampler's generator is
-    seeded from the first seed as it is made, the state space has no sampler allocator
-    to set, and a Python override of ``allocDefaultStateSampler`` is never called."""
+    """Restart OMPL's seed sequence from ``seed``. Every sampler OMPL makes takes its seed
+    from that sequence, and this planner makes its samplers afresh for every path, so a
+    run draws the same random numbers whatever planned before it in this process (a
+    sweep's earlier jobs). OMPL logs an error when the sequence restarts after its first
+    use, since samplers made before then keep their streams; it is silenced here."""
     from ompl import util as ou
 
-    if not _OMPL_SEED:
-        ou.RNG.setSeed(seed % 2**31 + 1)
-        _OMPL_SEED.append(seed)
+    ou.setLogLevel(ou.LOG_NONE)
+    ou.RNG.setSeed(seed % 2**31 + 1)
+    ou.setLogLevel(ou.LOG_ERROR)
 
 
 def plan_state_before(plan: GeometricPlan, index: int) -> Any:
@@ -832,8 +835,9 @@ _PRIORITY = {"no_path": 0, "ik_unreachable": 1, "start_in_collision": 2}
 
 
 def _most_telling(problems: list[Failure]) -> Failure:
-    """The failure that got furthest: a missing path, then a placement that is
-    blocked, then a grasp out of reach, then a start in collision."""
+    """The failure that got furthest: a missing path, then a grasp or placement
+    out of reach (``ik_unreachable``), then a start in collision, then anything
+    else; among equals, the one at the latest step."""
     assert problems, "a step fails for at least one reason"
 
     def rank(failure: Failure) -> tuple[int, int]:

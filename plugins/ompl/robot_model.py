@@ -3,7 +3,8 @@
 Everything the planner needs from the URDF is copied into plain numpy arrays
 here, so that forward kinematics never touches yourdfpy again. The parsed
 model is also kept on disk (see :mod:`tampkit.disk_cache`), keyed by the contents of
-the URDF and of every mesh it names, so that later processes skip importing
+the URDF and of every mesh it names and by the versions of yourdfpy and
+trimesh, so that later processes skip importing
 yourdfpy and trimesh (about a second) and reading the meshes.
 """
 
@@ -12,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
+from importlib.metadata import version
 from pathlib import Path
 
 import numpy as np
@@ -38,18 +40,6 @@ class CollisionShape:
     origin: FloatArray
     vertices: FloatArray | None = None
     faces: npt.NDArray[np.int64] | None = None
-
-    @property
-    def bounding_radius(self) -> float:
-        """The radius of a sphere about the shape's origin that encloses it."""
-        if self.kind == "box":
-            return 0.5 * float(np.linalg.norm(self.dims))
-        if self.kind == "cylinder":
-            return float(np.hypot(self.dims[0], 0.5 * self.dims[1]))
-        if self.kind == "sphere":
-            return self.dims[0]
-        assert self.vertices is not None
-        return float(np.max(np.linalg.norm(self.vertices, axis=1)))
 
 
 @dataclass(frozen=True)
@@ -191,7 +181,8 @@ def _content_key(urdf: Path) -> str | None:
             meshes.append(_mesh_path(filename, urdf))
         except InputError:
             return None
-    return disk_cache.content_key(f"{_CACHE_KIND} {_CACHE_FORMAT}", [Path(__file__), urdf, *meshes])
+    parsers = " ".join(f"{name} {version(name)}" for name in ("yourdfpy", "trimesh"))  # without importing them
+    return disk_cache.content_key(f"{_CACHE_KIND} {_CACHE_FORMAT} {parsers}", [Path(__file__), urdf, *meshes])
 
 
 def _cached_robot_model(urdf: Path) -> RobotModel:

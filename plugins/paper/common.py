@@ -15,7 +15,7 @@ from tampkit.assembly import build_component
 from tampkit.components import ComponentContext, ComponentKind, GeometryOptimiser, PredicateModel
 from tampkit.errors import InputError
 from tampkit.loading import scene_from_config
-from tampkit.model import Atom, Literal, Scene
+from tampkit.model import Atom, Literal, Pose, Scene, WorldObject
 from tampkit.plugins import PluginHost
 
 PAPER_CUP_NAMES = ("cup", "cup2", "cup3", "cup4")
@@ -41,6 +41,28 @@ def paper_scene(scene_name: str, cups: int) -> Scene:
         pose = {"orientation": [1.0, 0.0, 0.0, 0.0], **spec.get("pose", {})}
         objects[renamed.get(name, name)] = {"shape": "box", "movable": False, "properties": [], **spec, "pose": pose}
     return scene_from_config({**node, "objects": objects, "cups": None})
+
+
+def scene_object(scene: Scene, name: str, key: str) -> WorldObject:
+    """The object ``name`` that the report's ``key`` names; :class:`InputError` if the scene has none."""
+    try:
+        return scene.object(name)
+    except KeyError:
+        names = ", ".join(o.name for o in scene.objects)
+        raise InputError(f"{key}={name!r}: {scene.name} has no such object (objects: {names})") from None
+
+
+def scene_poses(scene: Scene, positions: Mapping[str, Any], key: str) -> dict[str, Pose]:
+    """The poses of the objects that the report's ``key`` places (name to
+    position); :class:`InputError` naming an unknown object or a bad position."""
+    poses = {}
+    for name, position in positions.items():
+        scene_object(scene, str(name), f"{key}.{name}")
+        try:
+            poses[str(name)] = Pose(tuple(position))
+        except (TypeError, ValueError) as error:
+            raise InputError(f"{key}.{name}: {error}") from None
+    return poses
 
 
 def components(cfg: DictConfig, scene: Scene) -> tuple[PredicateModel, GeometryOptimiser]:

@@ -10,12 +10,14 @@ from tampkit_plugins.kde.crossval import confusion, loo_probabilities
 from tampkit_plugins.kde.model import KdePredicateModel
 from tampkit_plugins.paper.common import components, paper_scene, write_json
 
+from tampkit.errors import InputError
+
 
 def run(cfg: DictConfig, output_dir: Path) -> dict[str, Any]:
     """Confusion matrices at ``report.threshold`` and over ``report.sweep``; writes ``crossval.json``."""
     model, _ = components(cfg, paper_scene("tray_a", 2))
     if not isinstance(model, KdePredicateModel):
-        raise TypeError("report=crossval needs predicates=kde")
+        raise InputError("report=crossval needs predicates=kde: it cross-validates the KDE classifiers")
     threshold = float(cfg.report.threshold)
     result: dict[str, Any] = {"threshold": threshold, "predicates": {}, "sweep": {}}
     for name, learned in model.predicates.items():

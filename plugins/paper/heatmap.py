@@ -7,11 +7,10 @@ from typing import Any
 
 import numpy as np
 from omegaconf import DictConfig
-from tampkit_plugins.paper.common import components, paper_scene, parse_literals, write_json
+from tampkit_plugins.paper.common import components, paper_scene, parse_literals, scene_object, scene_poses, write_json
 from tampkit_plugins.report.pictures import draw_state
 
 from tampkit.mapping import log_probability_at
-from tampkit.model import Pose
 
 
 def run(cfg: DictConfig, output_dir: Path) -> dict[str, Any]:
@@ -19,9 +18,9 @@ def run(cfg: DictConfig, output_dir: Path) -> dict[str, Any]:
     report = cfg.report
     scene = paper_scene(report.scene, int(report.cups))
     model, _ = components(cfg, scene)
-    state = scene.initial.with_poses({n: Pose(tuple(p)) for n, p in report.poses.items()})
-    moving = scene.object(report.cup)
-    support = scene.object(report.over)
+    state = scene.initial.with_poses(scene_poses(scene, report.poses, "report.poses"))
+    moving = scene_object(scene, report.cup, "report.cup")
+    support = scene_object(scene, report.over, "report.over")
     sx, sy, sz = support.size
     cx, cy, cz = state[support.name].position
     margin = float(report.margin)

@@ -6,11 +6,11 @@ from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig
-from tampkit_plugins.paper.common import components, paper_scene, write_json
+from tampkit_plugins.paper.common import components, paper_scene, scene_poses, write_json
 
 from tampkit.errors import InputError
 from tampkit.mapping import atom_probabilities
-from tampkit.model import Atom, Pose
+from tampkit.model import Atom
 
 
 def run(cfg: DictConfig, output_dir: Path) -> dict[str, Any]:
@@ -20,14 +20,16 @@ def run(cfg: DictConfig, output_dir: Path) -> dict[str, Any]:
     atoms = [Atom.parse(text) for text in cfg.report.atoms]
     states: dict[str, dict[str, float]] = {}
     for label, positions in cfg.report.states.items():
-        try:
-            poses = {name: Pose(tuple(position)) for name, position in positions.items()}
-        except (TypeError, ValueError) as error:
-            raise InputError(f"report.states.{label}: {error}") from None
+        poses = scene_poses(scene, positions, f"report.states.{label}")
         probabilities = atom_probabilities(model, scene, scene.initial.with_poses(poses))
+        unknown = [str(atom) for atom in atoms if atom not in probabilities]
+        if unknown:
+            raise InputError(
+                f"report.atoms: {', '.join(unknown)}: no predicate of the model over {scene.name}'s objects"
+            )
         states[str(label)] = {str(atom): round(probabilities[atom], 4) for atom in atoms}
         held = ", ".join(f"{a} {p:.3f}" for a, p in states[str(label)].items())
-        print(f"({label}) {cfg.report.descriptions[label]}: {held}")
+        print(f"({label}) {cfg.report.descriptions.get(label, label)}: {held}")
     result = {"threshold": model.threshold, "states": states}
     write_json(output_dir / "table1.json", result)
     return result

@@ -6,6 +6,7 @@ Shown only when standard error is a terminal; disable it with
 
 from __future__ import annotations
 
+import atexit
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -40,6 +41,7 @@ class ProgressDisplay:
 
     @hookimpl
     def tampkit_on_run_start(self, run: RunInfo) -> None:
+        """Show the status line, on a terminal only."""
         from rich.console import Console
 
         console = Console(stderr=True)
@@ -51,9 +53,11 @@ class ProgressDisplay:
         self._title = f"{run.scene.name}{robot}"
         self._status = console.status(f"[bold]{self._title}[/bold]: classifying the scene")
         self._status.start()
+        atexit.register(self._status.stop)  # a run that never ends (Ctrl-C) leaves no line or hidden cursor
 
     @hookimpl
     def tampkit_on_stage_end(self, report: StageReport) -> None:
+        """Say what failed, or which stage comes next."""
         if report.failure is not None:
             self._show(f"{report.stage.value} failed ({report.failure.reason}) after {report.seconds:.2f} s")
         else:
@@ -61,13 +65,16 @@ class ProgressDisplay:
 
     @hookimpl
     def tampkit_on_backtrack(self, event: BacktrackEvent) -> None:
+        """Count the backtrack and say which kind is running."""
         self._backtracks[event.kind.value] = event.count
         self._show(f"backtracking {event.kind.value}ally")
 
     @hookimpl
     def tampkit_on_run_end(self, result: RunResult, output_dir: Path | None) -> None:
+        """Take the status line down before the run's summary is printed."""
         if self._status is not None:
             self._status.stop()
+            atexit.unregister(self._status.stop)
             self._status = None
 
 

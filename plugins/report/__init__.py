@@ -5,9 +5,13 @@ section asks (``output.pictures``, ``output.animation``):
 
 * ``pictures/NN_<step>.png``: top and side views of the scene before the
   plan, after each placement, and at the end (with ``output.heatmaps``, each
-  placement's top view shows where that placement's literals hold);
+  placement's top view shows where that placement's literals hold), with the
+  robot as the physics check had it then, when it tracked one;
 * ``plan.html``: a self-contained 3D animation of the plan (plotly, with its
-  JavaScript inlined, so it opens in a browser without network).
+  JavaScript inlined, so it opens in a browser without network): of the plan
+  as the physics check executed it, the robot moving and carrying the
+  objects over simulated time, when the run's simulation tracked a robot;
+  otherwise of the planned scene after each step.
 
 The pictures are drawn by the report worker
 (:mod:`tampkit_plugins.report.client`), which imports matplotlib while the
@@ -25,7 +29,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from tampkit_plugins.report.client import DrawingWorker, worker
-from tampkit_plugins.report.job import PicturesJob, failure
+from tampkit_plugins.report.job import PicturesJob, failure, robot_lines
 
 from tampkit import hookimpl
 
@@ -49,6 +53,7 @@ class Reporter:
 
     @hookimpl
     def tampkit_on_setup(self, output_dir: Path | None, output: Mapping[str, Any]) -> None:
+        """Start the report worker (its imports overlap the set-up) when pictures are wanted."""
         self._worker, self._not_started = None, ""
         if output_dir is not None and output.get("pictures", True):
             try:
@@ -58,12 +63,14 @@ class Reporter:
 
     @hookimpl
     def tampkit_on_run_start(self, run: RunInfo) -> None:
+        """Remember the scene, the output options and the predicate model for the run's end."""
         self._scene = run.scene
         self._options = dict(run.output)
         self._model = run.predicates
 
     @hookimpl
     def tampkit_on_run_end(self, result: RunResult, output_dir: Path | None) -> None:
+        """Write the pictures and the animation of the run's plan; any failure is one warning line."""
         if output_dir is None or self._scene is None or result.geometric_plan is None:
             return
         failures = [self._not_started] if self._not_started else []
@@ -76,12 +83,17 @@ class Reporter:
                     heatmaps = plan_heatmaps(self._model, self._scene, result.geometric_plan, result.symbolic_plan)
                 except Exception as error:  # whatever goes wrong here, the run's result stands
                     failures.append(failure("heatmaps", error))
-            self._worker.send(PicturesJob(self._scene, result.geometric_plan, output_dir / "pictures", heatmaps))
+            robot = None
+            try:
+                robot = robot_lines(result.simulation, len(result.geometric_plan.steps))
+            except Exception as error:  # a malformed robot track: the pictures without the robot
+                failures.append(failure("robot in the pictures", error))
+            self._worker.send(PicturesJob(self._scene, result.geometric_plan, output_dir / "pictures", heatmaps, robot))
         if self._options.get("animation", True):
             try:
                 from tampkit_plugins.report.animation import animate_plan
 
-                animate_plan(self._scene, result.geometric_plan, output_dir / "plan.html")
+                animate_plan(self._scene, result.geometric_plan, output_dir / "plan.html", result.simulation)
             except Exception as error:  # whatever goes wrong drawing, the run's result stands
                 failures.append(failure("animation", error))
         if self._worker is not None:

@@ -3,7 +3,7 @@
 The pictures import matplotlib (most of a second); the worker
 (:mod:`tampkit_plugins.report.worker`), started when a run is set up, imports
 it on another core while the run plans, without contending for this
-process's interpreter, and draws when the run ends.
+process's interpreter, at a lower priority, and draws when the run ends.
 """
 
 from __future__ import annotations
@@ -23,6 +23,10 @@ from tampkit_plugins.report.job import PicturesJob
 from tampkit.child_processes import start_module, stop_own_process
 
 WORKER_MODULE = "tampkit_plugins.report.worker"
+WORKER_NICENESS = 10
+"""How much lower the worker's CPU priority is than this process's: its import
+shares the other core with the planner's worker during set-up, and the pictures
+are needed only at the run's end, when this process waits for them."""
 DRAW_SECONDS = 120.0
 """How long the worker may take to finish importing and draw one run's pictures."""
 
@@ -34,6 +38,8 @@ class DrawingWorker:
     def __init__(self) -> None:
         self._stderr = tempfile.TemporaryFile()  # noqa: SIM115  (open as long as the worker lives)
         self.process = start_module(WORKER_MODULE, self._stderr)
+        with suppress(OSError):  # a system that refuses it draws at the same priority
+            os.setpriority(os.PRIO_PROCESS, self.process.pid, os.getpriority(os.PRIO_PROCESS, 0) + WORKER_NICENESS)
         self.owner = os.getpid()
         self._sent = 0.0
         self._seconds = DRAW_SECONDS

@@ -7,6 +7,8 @@ from collections.abc import Mapping
 from pathlib import Path
 
 import matplotlib.image
+import numpy as np
+import numpy.typing as npt
 from matplotlib.artist import Artist
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.cm import ScalarMappable
@@ -14,12 +16,16 @@ from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon, Rectangle
 from tampkit_plugins.report.heatmaps import Heatmap
+from tampkit_plugins.report.job import RobotLines
 from tampkit_plugins.report.shapes import colours, footprint
 
 from tampkit.model import GeometricPlan, GeometricState, PrimitiveKind, Scene
 
 DPI = 110
 GRID = {"alpha": 0.3}
+ROBOT_COLOUR = "#767a81"
+ROBOT_STYLE = {"color": ROBOT_COLOUR, "lw": 1.0, "marker": "o", "markersize": 2.6, "markeredgewidth": 0, "zorder": 1.2}
+"""The robot: thin grey lines with small joint markers, over the objects' fills and under the grid and labels."""
 
 
 class Canvas:
@@ -79,12 +85,21 @@ class Canvas:
                 grid_lines += [tick.gridline for tick in axis.get_major_ticks(len(axis.get_majorticklocs()))]
         self._overlays = [*grid_lines, *fixed]
 
-    def draw(self, state: GeometricState, title: str, path: Path, heatmap: Heatmap | None = None) -> Path:
+    def draw(
+        self,
+        state: GeometricState,
+        title: str,
+        path: Path,
+        heatmap: Heatmap | None = None,
+        robot: npt.NDArray[np.float64] | None = None,
+    ) -> Path:
         """Write the picture of ``state`` as a PNG at ``path``; with ``heatmap``,
-        the top view shows that probability map under outlines of the objects."""
+        the top view shows that probability map under outlines of the objects;
+        with ``robot`` (one state's lines of :data:`~tampkit_plugins.report.job.RobotLines`),
+        both views show the robot, clipped to them."""
         if self._background is None:
             self._render_background()
-        *drawn, heading = self.place(state, title, heatmap)
+        *drawn, heading = self.place(state, title, heatmap, robot)
         self._agg.restore_region(self._background)
         renderer = self._agg.get_renderer()
         for artist in sorted([*drawn, *self._overlays], key=lambda a: a.get_zorder()):
@@ -96,10 +111,20 @@ class Canvas:
             artist.remove()
         return path
 
-    def place(self, state: GeometricState, title: str, heatmap: Heatmap | None = None) -> list[Artist]:
-        """Add the objects of ``state`` (over ``heatmap``) to the views and set the
-        figure's title; return what was added, the title last."""
+    def place(
+        self,
+        state: GeometricState,
+        title: str,
+        heatmap: Heatmap | None = None,
+        robot: npt.NDArray[np.float64] | None = None,
+    ) -> list[Artist]:
+        """Add the objects of ``state`` (over ``heatmap``) and the ``robot`` (see
+        :meth:`draw`) to the views and set the figure's title; return what was
+        added, the title last."""
         drawn: list[Artist] = []
+        if robot is not None:
+            drawn += self.top.plot(robot[:, 0], robot[:, 1], **ROBOT_STYLE)
+            drawn += self.side.plot(robot[:, 0], robot[:, 2], **ROBOT_STYLE)
         if heatmap is not None:
             xs, ys, probabilities, label = heatmap
             drawn.append(
@@ -139,20 +164,24 @@ def draw_plan(
     plan: GeometricPlan,
     directory: Path,
     heatmaps: Mapping[int, Heatmap] | None = None,
+    robot: RobotLines | None = None,
 ) -> list[Path]:
     """Write the initial scene, the scene after each placement and the final
     scene as PNGs into ``directory``; return their paths. With ``heatmaps``
     (by step number, see :func:`~tampkit_plugins.report.heatmaps.plan_heatmaps`),
-    each placement's picture shows where its literals hold."""
+    each placement's picture shows where its literals hold; with ``robot``
+    (see :func:`~tampkit_plugins.report.job.robot_lines`), each picture shows
+    the robot as it stood then."""
     states = [plan.initial, *(step.state for step in plan.steps)]
     canvas = Canvas(scene, states, heatmaps=heatmaps is not None)
-    paths = [canvas.draw(plan.initial, "before the plan", directory / "00_initial.png")]
+    robots = list(robot) if robot is not None else [None] * len(states)
+    paths = [canvas.draw(plan.initial, "before the plan", directory / "00_initial.png", robot=robots[0])]
     for index, step in enumerate(plan.steps, start=1):
         if step.primitive.kind is not PrimitiveKind.MOVE:
             continue
         heatmap = heatmaps[index] if heatmaps is not None else None
         path = directory / f"{index:02d}_{_slug(str(step.action))}.png"
-        paths.append(canvas.draw(step.state, f"after step {index}, {step.action}", path, heatmap))
+        paths.append(canvas.draw(step.state, f"after step {index}, {step.action}", path, heatmap, robots[index]))
     final = plan.steps[-1].state if plan.steps else plan.initial
-    paths.append(canvas.draw(final, "at the end", directory / "final.png"))
+    paths.append(canvas.draw(final, "at the end", directory / "final.png", robot=robots[-1]))
     return paths

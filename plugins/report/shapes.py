@@ -1,6 +1,8 @@
-"""Footprints and outlines of scene objects, shared by the pictures and the animation."""
+"""Footprints and outlines of scene objects, and the robot's link chains, shared by the pictures and the animation."""
 
 from __future__ import annotations
+
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -37,3 +39,23 @@ def footprint(obj: WorldObject, pose: Pose, segments: int = 24) -> np.ndarray:
         local = np.array([[-sx / 2, -sy / 2], [sx / 2, -sy / 2], [sx / 2, sy / 2], [-sx / 2, sy / 2]])
     c, s = np.cos(yaw(pose)), np.sin(yaw(pose))
     return local @ np.array([[c, s], [-s, c]]) + np.array(pose.position[:2])
+
+
+def chains(parents: Sequence[int]) -> list[list[int]]:
+    """The link tree as chains of link indices that together draw each link
+    joined to its parent: a chain follows first children, and each further
+    child starts a chain at its parent."""
+    children: list[list[int]] = [[] for _ in parents]
+    for link, parent in enumerate(parents):
+        if parent >= 0:
+            children[parent].append(link)
+    pending = [[link] for link, parent in enumerate(parents) if parent < 0]
+    found = []
+    while pending:
+        chain = pending.pop()
+        while children[chain[-1]]:
+            first, *others = children[chain[-1]]
+            pending.extend([chain[-1], other] for other in reversed(others))
+            chain.append(first)
+        found.append(chain)
+    return found

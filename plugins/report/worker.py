@@ -20,7 +20,7 @@ from tampkit_plugins.report.pictures import draw_plan
 def draw_pictures(job: PicturesJob) -> list[str]:
     """Write ``job``'s pictures; a line saying why if that failed."""
     try:
-        draw_plan(job.scene, job.plan, job.directory, job.heatmaps)
+        draw_plan(job.scene, job.plan, job.directory, job.heatmaps, job.robot)
     except Exception as error:  # whatever goes wrong drawing, the run's result stands
         return [failure("pictures", error)]
     return []

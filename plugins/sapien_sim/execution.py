@@ -8,12 +8,12 @@ Per step (``kind`` of its primitive, ``x`` its object):
   it stood on and the action's other arguments (where it is put).
 * ``release``: the gripper opens, the arm follows the (retreat) trajectory,
   and everything settles under physics.
+* ``none``: everything settles.
 
 A trajectory that names the gripper's joints (as the ``ompl`` planner's do)
 opens and closes the gripper itself; the gripper is driven separately only
 when it does not. Gripper joints are never held to their trajectory values
 (fingers stop on the object), only the arm's joints are.
-* ``none``: everything settles.
 
 Without a robot or trajectories the objects are moved alone: a grasped
 object turns kinematic, a move puts it at its planned pose, a release hands
@@ -38,7 +38,7 @@ from tampkit_plugins.sapien_sim.params import SapienParams
 from tampkit_plugins.sapien_sim.tracks import TrackRecorder
 from tampkit_plugins.sapien_sim.world import World, to_sapien
 
-from tampkit.components import ObjectTrack
+from tampkit.components import ObjectTrack, RobotTrack
 from tampkit.model import Failure, GeometricPlan, GeometricState, GeometricStep, PrimitiveKind, Stage
 from tampkit.robot import ArmSpec
 from tampkit.timing import Deadline
@@ -55,10 +55,14 @@ _NO_CONTACTS = ContactRules(None, frozenset())
 
 @dataclass(frozen=True)
 class Outcome:
-    """The simulated state after each completed step, the tracks, and the failure that stopped it."""
+    """The simulated state after each completed step, the tracks of the
+    objects and the robot, the simulated time at which each executed step
+    began, and the failure that stopped it."""
 
     states: tuple[GeometricState, ...]
     tracks: dict[str, ObjectTrack]
+    robot_track: RobotTrack | None
+    step_starts: tuple[float, ...]
     failure: Failure | None
 
 
@@ -92,7 +96,7 @@ class Execution:
             - frozenset(world.names[link] for link in world.robot_links)
         )
         self.watch = ContactWatch(world, params.contact_distance, static)
-        self.recorder = TrackRecorder(world, fixed)
+        self.recorder = TrackRecorder(world, fixed, params.robot_track_interval)
         self.pace = Pace(world, params, control.tool_positions if control is not None else list)
         self.time = 0.0
         self.ticks = 0
@@ -108,19 +112,21 @@ class Execution:
         """Settle the initial scene, then execute every step and check its outcome."""
         self.recorder.sample(0.0)
         states: list[GeometricState] = []
+        starts: list[float] = []
         failure = self._settle(_NO_CONTACTS) or self._check_poses(self.world.state(self.fixed), plan.initial)
         for index, step in enumerate(plan.steps, start=1):
             if failure is not None:
                 break
             self.step_index, self.action = index, str(step.action)
+            starts.append(self.time)
             failure = self._execute(step)
             state = self.world.state(self.fixed)
             if failure is None:
                 failure = self._check_poses(state, step.state)
             if failure is None:
                 states.append(state)
-        self.recorder.sample(self.time)
-        return Outcome(tuple(states), self.recorder.tracks(), failure)
+        self.recorder.sample(self.time, last=True)
+        return Outcome(tuple(states), self.recorder.tracks(), self.recorder.robot_track(), tuple(starts), failure)
 
     def _execute(self, step: GeometricStep) -> Failure | None:
         kind = step.primitive.kind

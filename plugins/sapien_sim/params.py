@@ -54,7 +54,8 @@ class SapienParams:
     ``contact_interval`` seconds or more after the last look. Releases and
     the start settle for ``settle_min_seconds`` to ``settle_max_seconds``,
     until no object's centre of mass moves faster than ``rest_speed`` (m/s).
-    Tracks sample every ``track_interval`` seconds;
+    Tracks sample the objects every ``track_interval`` seconds and the robot
+    (for the animation) every ``robot_track_interval``;
     ``hold_seconds`` lets the arm converge at the end of each trajectory,
     and the arm's final joints must be within ``joint_tolerance`` radians
     (or metres) of the trajectory's end.
@@ -88,5 +89,6 @@ class SapienParams:
     rest_speed: float = 0.005
     impact_speed: float = 0.1
     track_interval: float = 0.02
+    robot_track_interval: float = 0.1
     hold_seconds: float = 0.15
     joint_tolerance: float = 0.05

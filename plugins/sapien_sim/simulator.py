@@ -11,13 +11,14 @@ import dataclasses
 
 from tampkit_plugins.sapien_sim.arm_control import ArmControl, check_robot, idle_joints, rest_positions
 from tampkit_plugins.sapien_sim.execution import TIMEOUT, Execution
+from tampkit_plugins.sapien_sim.geometry import object_parts
 from tampkit_plugins.sapien_sim.params import SapienParams
 from tampkit_plugins.sapien_sim.urdf import robot_model
 from tampkit_plugins.sapien_sim.world import build_world
 
 from tampkit.components import ComponentContext, SimulationRequest, SimulationResult, StageStatus
 from tampkit.errors import InputError
-from tampkit.model import Failure, GeometricPlan, PrimitiveKind, Scene, Stage
+from tampkit.model import Failure, GeometricPlan, PrimitiveKind, Scene, Shape, Stage
 from tampkit.robot import RobotSpec
 
 GRASP_MODES = ("friction", "attach")
@@ -48,7 +49,8 @@ class SapienSimulator:
             check_robot(robot_model(robot.urdf), robot)
 
     def simulate(self, request: SimulationRequest) -> SimulationResult:
-        """Execute ``request.plan``; the result holds one simulated state per step."""
+        """Execute ``request.plan``; the result holds one simulated state per step
+        and the tracks of the objects and the robot."""
         plan = request.plan
         use_robot = self._uses_robot(plan)
         if isinstance(use_robot, Failure):
@@ -62,10 +64,17 @@ class SapienSimulator:
             control = ArmControl(world.robot, robot, self.params)
             control.reset(start)
         outcome = Execution(world, control, plan.initial, self.params, request.deadline).run(plan)
-        if outcome.failure is None:
-            return SimulationResult(StageStatus.OK, states=outcome.states, tracks=outcome.tracks)
-        status = StageStatus.TIMEOUT if outcome.failure.reason == TIMEOUT else StageStatus.FAILED
-        return SimulationResult(status, states=outcome.states, tracks=outcome.tracks, failure=outcome.failure)
+        status = StageStatus.OK
+        if outcome.failure is not None:
+            status = StageStatus.TIMEOUT if outcome.failure.reason == TIMEOUT else StageStatus.FAILED
+        return SimulationResult(
+            status,
+            states=outcome.states,
+            tracks=outcome.tracks,
+            failure=outcome.failure,
+            robot_track=outcome.robot_track,
+            step_starts=outcome.step_starts,
+        )
 
     def _uses_robot(self, plan: GeometricPlan) -> bool | Failure:
         """Whether the plan drives the robot: it does when every motion step has a
@@ -109,5 +118,14 @@ class SapienSimulator:
 
 
 def make_simulator(context: ComponentContext) -> SapienSimulator:
-    """The factory registered as simulator ``sapien``."""
-    return SapienSimulator(context.scene, context.robot, checked_params(dict(context.params)))
+    """The factory registered as simulator ``sapien``; every cup of the scene
+    must be buildable with the cup design the parameters give."""
+    params = checked_params(dict(context.params))
+    for obj in context.scene.objects:
+        if obj.shape is Shape.CUP:
+            try:
+                object_parts(obj, walls=params.cup_walls, wall=params.cup_wall, nest_offset=params.nest_offset)
+            except ValueError as error:
+                keys = f"simulator.params.cup_wall={params.cup_wall}, nest_offset={params.nest_offset}"
+                raise InputError(f"{keys}: {obj.name}: {error}") from None
+    return SapienSimulator(context.scene, context.robot, params)

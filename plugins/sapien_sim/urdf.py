@@ -130,7 +130,8 @@ class RobotModel:
         shapes = {}
         for owner in merged.kept:
             shapes.update(zip(bodies[owner.name].collision_shapes, merged.shape_links[owner.name], strict=True))
-        return BuiltRobot(articulation, frames, shapes)
+        parents = {link.name: link.parent.name for link in self._builder.link_builders if link.parent is not None}
+        return BuiltRobot(articulation, frames, shapes, parents)
 
 
 class _MergedLinks:
@@ -187,11 +188,13 @@ class _MergedLinks:
 class BuiltRobot:
     """An articulation built from a :class:`RobotModel`, and where each URDF
     link ended up: on which articulation link, at which offset from it, and
-    which collision shapes are its own."""
+    which collision shapes are its own; ``parents`` gives each URDF link's
+    parent link in the URDF (the root has none)."""
 
     articulation: physx.PhysxArticulation
     frames: Mapping[str, tuple[physx.PhysxArticulationLinkComponent, sapien.Pose]]
     shape_links: Mapping[physx.PhysxCollisionShape, str]
+    parents: Mapping[str, str]
 
     def pose(self, link: str) -> sapien.Pose:
         """The world pose of the URDF link ``link``."""

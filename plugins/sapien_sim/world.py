@@ -13,7 +13,7 @@ from tampkit_plugins.sapien_sim.geometry import BoxPart, CylinderPart, Part, obj
 from tampkit_plugins.sapien_sim.params import SapienParams
 from tampkit_plugins.sapien_sim.urdf import BuiltRobot, robot_model
 
-from tampkit.model import GeometricState, Pose, Scene
+from tampkit.model import GeometricState, Pose, Scene, Shape
 from tampkit.robot import RobotSpec
 
 GROUND = "ground"
@@ -55,6 +55,8 @@ class World:
     """Robot shapes rigidly fixed to the world by the URDF (the root link and what its fixed joints hold)."""
     reach: dict[str, float]
     """For each dynamic body, how far its farthest point may be from its frame (the centre of its bottom)."""
+    link_parents: Mapping[str, str]
+    """The parent of each robot link in the URDF (the root link has none)."""
 
     def __post_init__(self) -> None:
         self._components = {name: component for component, name in self.names.items()}
@@ -135,7 +137,7 @@ def build_world(
     for obj in scene_spec.objects:
         parts = object_parts(obj, walls=params.cup_walls, wall=params.cup_wall, nest_offset=params.nest_offset)
         builder = scene.create_actor_builder()
-        _add_parts(builder, parts, material, _CUP_DENSITY if obj.movable and obj.shape == "cup" else _SOLID_DENSITY)
+        _add_parts(builder, parts, material, _CUP_DENSITY if obj.movable and obj.shape is Shape.CUP else _SOLID_DENSITY)
         builder.set_initial_pose(to_sapien(scene_spec.initial[obj.name]))
         entity = builder.build(name=obj.name) if obj.movable else builder.build_static(name=obj.name)
         component = entity.find_component_by_type(physx.PhysxRigidBaseComponent)
@@ -147,6 +149,7 @@ def build_world(
     links: list[physx.PhysxArticulationLinkComponent] = []
     shape_names: dict[physx.PhysxCollisionShape, str] = {}
     mounted: set[physx.PhysxCollisionShape] = set()
+    parents: Mapping[str, str] = {}
     if robot_spec is not None:
         model = robot_model(robot_spec.urdf)
         robot = model.build(scene, locked or {}, to_sapien(robot_spec.base))
@@ -160,4 +163,5 @@ def build_world(
             shape_names[shape] = f"{robot_spec.name}/{link_name}"
             if link_name in model.mounted:
                 mounted.add(shape)
-    return World(scene, bodies, robot, names, frozenset(links), shape_names, frozenset(mounted), reach)
+        parents = robot.parents
+    return World(scene, bodies, robot, names, frozenset(links), shape_names, frozenset(mounted), reach, parents)

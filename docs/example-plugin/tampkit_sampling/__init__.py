@@ -39,6 +39,8 @@ class SamplingOptimiser:
         self.threshold = float(context.params["threshold"])
 
     def solve(self, request: GeometryRequest) -> GeometryResult:
+        """For each object to place, the best of ``samples`` random poses on what it
+        must stand above; a failure where the placement's ``Pr`` stays under ``threshold``."""
         rng = np.random.default_rng(request.seed)
         poses = dict(request.fixed.poses)
         for name in request.place:
