@@ -43,9 +43,6 @@ from tampkit.model import Failure, GeometricPlan, GeometricState, GeometricStep,
 from tampkit.robot import ArmSpec
 from tampkit.timing import Deadline
 
-TIMEOUT = "timeout"
-"""The reason of the failure returned when the deadline passes."""
-
 HOLD_UNTIL_WITHIN = 0.1
 """The hold at a trajectory's end stops once every arm joint is within this share of ``joint_tolerance``."""
 
@@ -57,13 +54,14 @@ _NO_CONTACTS = ContactRules(None, frozenset())
 class Outcome:
     """The simulated state after each completed step, the tracks of the
     objects and the robot, the simulated time at which each executed step
-    began, and the failure that stopped it."""
+    began, the failure that stopped it, and whether that was the deadline."""
 
     states: tuple[GeometricState, ...]
     tracks: dict[str, ObjectTrack]
     robot_track: RobotTrack | None
     step_starts: tuple[float, ...]
     failure: Failure | None
+    timed_out: bool = False
 
 
 @dataclass
@@ -105,6 +103,7 @@ class Execution:
         self.held: _Held | None = None
         self.step_index = 0
         self.action = "start"
+        self.timed_out = False
 
     # --- the plan ------------------------------------------------------------------
 
@@ -126,7 +125,8 @@ class Execution:
             if failure is None:
                 states.append(state)
         self.recorder.sample(self.time, last=True)
-        return Outcome(tuple(states), self.recorder.tracks(), self.recorder.robot_track(), tuple(starts), failure)
+        tracks, robot_track = self.recorder.tracks(), self.recorder.robot_track()
+        return Outcome(tuple(states), tracks, robot_track, tuple(starts), failure, self.timed_out)
 
     def _execute(self, step: GeometricStep) -> Failure | None:
         kind = step.primitive.kind
@@ -327,7 +327,8 @@ class Execution:
                     depth=contact.depth,
                 )
         if self.ticks % _DEADLINE_EVERY == 0 and self.deadline.expired:
-            return self._fail(TIMEOUT, f"the deadline passed while simulating {self.action}")
+            self.timed_out = True
+            return self._fail("timeout", f"the deadline passed while simulating {self.action}")
         return None
 
     # --- outcome ---------------------------------------------------------------------

@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 
 from tampkit_plugins.sapien_sim.arm_control import ArmControl, check_robot, idle_joints, rest_positions
-from tampkit_plugins.sapien_sim.execution import TIMEOUT, Execution
+from tampkit_plugins.sapien_sim.execution import Execution
 from tampkit_plugins.sapien_sim.geometry import object_parts
 from tampkit_plugins.sapien_sim.params import SapienParams
 from tampkit_plugins.sapien_sim.urdf import robot_model
@@ -66,7 +66,7 @@ class SapienSimulator:
         outcome = Execution(world, control, plan.initial, self.params, request.deadline).run(plan)
         status = StageStatus.OK
         if outcome.failure is not None:
-            status = StageStatus.TIMEOUT if outcome.failure.reason == TIMEOUT else StageStatus.FAILED
+            status = StageStatus.TIMEOUT if outcome.timed_out else StageStatus.FAILED
         return SimulationResult(
             status,
             states=outcome.states,
