@@ -124,8 +124,9 @@ class OutputConfig:
     """Top and side views of the scene before, after each placement, and at the end (PNG)."""
     animation: bool = True
     """A self-contained 3D animation of the plan (HTML, opens without network)."""
-    heatmaps: bool = False
-    """Under each placement's top view, the probability of that placement's literals over x-y (slower)."""
+    heatmaps: bool = True
+    """Under each placement's top view, the probability of that placement's literals over x-y,
+    grey where the placed object would cut into another object."""
 
 
 @dataclass

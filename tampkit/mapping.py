@@ -85,35 +85,41 @@ def log_probability_at(
     literals: Iterable[Literal],
     moving: str,
     positions: npt.NDArray[np.float64],
+    floor: float = -np.inf,
 ) -> npt.NDArray[np.float64]:
     """``log Pr(S|G)`` of ``literals`` with object ``moving`` at each of the
     (N, 3) ``positions`` (keeping its orientation) and every other object as
-    in ``state``: one batched evaluation per literal, for heatmaps."""
+    in ``state``: one batched evaluation per literal, for heatmaps.
+
+    Positive literals come first (they hold in the smallest regions); a
+    position whose log probability has fallen below ``floor`` is not evaluated
+    further, and keeps that value, an upper bound below ``floor``."""
     objects = {o.name: o for o in scene.objects}
     points = np.atleast_2d(np.asarray(positions, dtype=np.float64))
     total = np.zeros(len(points))
-    for literal in literals:
+    live = np.arange(len(points))
+    for literal in sorted(literals, key=lambda lit: not lit.positive):
+        if not len(live):
+            break
         args = literal.atom.args
-
-        def where(name: str) -> npt.NDArray[np.float64]:
-            return points if name == moving else np.array(state[name].position)
-
+        where = {name: points[live] if name == moving else np.array(state[name].position) for name in args}
         if len(args) == 1:
             features = unary_features(
-                np.array(objects[args[0]].size), where(args[0]), np.array(state[args[0]].orientation)
+                np.array(objects[args[0]].size), where[args[0]], np.array(state[args[0]].orientation)
             )
         else:
             a, b = args
             features = pair_features(
                 np.array(objects[a].size),
-                where(a),
+                where[a],
                 np.array(state[a].orientation),
                 np.array(objects[b].size),
-                where(b),
+                where[b],
                 np.array(state[b].orientation),
             )
-        if len(features) != len(points):
-            features = np.repeat(features, len(points), axis=0)
+        if len(features) != len(live):
+            features = np.repeat(features, len(live), axis=0)
         evaluation = model.evaluate(literal.atom.predicate, features)
-        total += evaluation.log_p if literal.positive else evaluation.log_not_p
+        total[live] += evaluation.log_p if literal.positive else evaluation.log_not_p
+        live = live[total[live] >= floor]
     return total

@@ -18,6 +18,7 @@ from tampkit_plugins.report.pictures import DPI, ROBOT_COLOUR, Canvas
 
 from tampkit import testing
 from tampkit.components import PredicateModel, RobotTrack, SimulationResult, StageStatus
+from tampkit.mapping import literals_for, log_probability_at
 from tampkit.model import Failure, PrimitiveKind, Scene, Stage
 from tampkit.results import RunResult, RunStatus
 from tampkit.runner import build_driver
@@ -124,6 +125,37 @@ def test_heatmaps_show_where_each_placement_holds(planned):
     assert probabilities[0, 0] < 0.2  # off the tray
 
 
+def test_a_crowded_placements_heatmap_is_blocked_where_the_cup_would_cut_into_another_object():
+    overrides = ["+robot=kuka", "+scene=tray_f", "motion=none", "simulator=none", "output.pictures=false"]
+    driver = build_driver(testing.compose(overrides), testing.plugin_host(), None)
+    result, model, scene = driver.run(), driver.components.predicates, driver.scene
+    assert result.status is RunStatus.SOLVED
+    index, step = [(i, s) for i, s in enumerate(result.geometric_plan.steps, 1) if s.primitive.kind.value == "move"][-1]
+    moved, state, symbolic = step.action.args[step.primitive.object_arg], step.state, result.symbolic_plan.states[index]
+    xs, ys, probabilities, _ = placement_heatmap(model, scene, state, symbolic, moved)
+
+    def cell(x: float, y: float) -> float:
+        return float(probabilities[np.abs(ys - y).argmin(), np.abs(xs - x).argmin()])
+
+    wall, placed = state["wall"].position, state[moved].position
+    assert np.isnan(cell(wall[0], wall[1]))  # inside the fixed wall
+    others = [state[f"cup{k}"].position for k in range(1, 4)]
+    assert all(np.isnan(cell(x, y)) for x, y, _ in others)  # on the cups placed before
+    assert cell(placed[0], placed[1]) > 0.8  # where it was put
+    free = ~np.isnan(probabilities)
+    assert 0.05 < free.mean() < 0.6  # the tray is crowded, the table around it free
+    # elsewhere the map is Eq. 1 itself (to the KDE's single-precision batches), down to where it shows zero
+    grid_x, grid_y = np.meshgrid(xs, ys)
+    positions = np.column_stack([grid_x[free], grid_y[free], np.full(free.sum(), placed[2])])
+    literals = literals_for(model, scene, symbolic, [moved])
+    exact = np.exp(log_probability_at(model, scene, state, literals, moved, positions))
+    shown = probabilities[free]
+    assert (
+        np.allclose(shown[exact >= 1e-3], exact[exact >= 1e-3], rtol=0.02, atol=1e-6)
+        and (shown[exact < 1e-3] < 1e-3).all()
+    )
+
+
 def test_output_options_turn_the_files_off(tmp_path):
     testing.run([*PLANNED, "output.pictures=false", "output.animation=false"], output_dir=tmp_path)
     assert (tmp_path / "result.json").exists()
@@ -149,7 +181,7 @@ def test_each_picture_is_the_whole_figure_drawn(tmp_path, heatmaps, planned):
 
 
 def test_the_pictures_show_the_robot_as_the_simulation_had_it(tmp_path):
-    overrides = ["+robot=kuka", "+scene=tray_a", "scene.cups=1", "output.animation=false"]
+    overrides = ["+robot=kuka", "+scene=tray_a", "scene.cups=1", "output.animation=false", "output.heatmaps=false"]
     result = testing.run(overrides, output_dir=tmp_path / "robot")
     planned = testing.run([*overrides, "simulator=none"], output_dir=tmp_path / "none")
     plan, simulation = result.geometric_plan, result.simulation

@@ -4,8 +4,9 @@ After each run with an output directory it writes, as the ``output`` config
 section asks (``output.pictures``, ``output.animation``):
 
 * ``pictures/NN_<step>.png``: top and side views of the scene before the
-  plan, after each placement, and at the end (with ``output.heatmaps``, each
-  placement's top view shows where that placement's literals hold), with the
+  plan, after each placement, and at the end (unless ``output.heatmaps`` is
+  false, each placement's top view shows where that placement's literals hold
+  and where the placed object would be blocked), with the
   robot as the physics check had it then, when it tracked one;
 * ``plan.html``: a self-contained 3D animation of the plan (plotly, with its
   JavaScript inlined, so it opens in a browser without network): of the plan
@@ -76,7 +77,7 @@ class Reporter:
         failures = [self._not_started] if self._not_started else []
         if self._worker is not None:
             heatmaps = None
-            if self._options.get("heatmaps", False) and self._model is not None and result.symbolic_plan:
+            if self._options.get("heatmaps", True) and self._model is not None and result.symbolic_plan:
                 from tampkit_plugins.report.heatmaps import plan_heatmaps
 
                 try:

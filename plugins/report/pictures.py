@@ -26,6 +26,8 @@ GRID = {"alpha": 0.3}
 ROBOT_COLOUR = "#767a81"
 ROBOT_STYLE = {"color": ROBOT_COLOUR, "lw": 1.0, "marker": "o", "markersize": 2.6, "markeredgewidth": 0, "zorder": 1.2}
 """The robot: thin grey lines with small joint markers, over the objects' fills and under the grid and labels."""
+BLOCKED_COLOUR = "#9a9a9a"
+"""A heatmap's cells where the placed object would cut into another object."""
 
 
 class Canvas:
@@ -127,11 +129,12 @@ class Canvas:
             drawn += self.side.plot(robot[:, 0], robot[:, 2], **ROBOT_STYLE)
         if heatmap is not None:
             xs, ys, probabilities, label = heatmap
-            drawn.append(
-                self.top.pcolormesh(xs, ys, probabilities, shading="auto", vmin=0.0, vmax=1.0, cmap="viridis", zorder=0)
-            )
+            shown = np.ma.masked_invalid(probabilities)
+            cmap = matplotlib.colormaps["viridis"].with_extremes(bad=BLOCKED_COLOUR)
+            drawn.append(self.top.pcolormesh(xs, ys, shown, shading="auto", vmin=0.0, vmax=1.0, cmap=cmap, zorder=0))
             if self._colour_bar is not None:
-                self._colour_bar.set_label(f"Pr{label}" if label.startswith("(") else label)
+                named = f"Pr{label}" if label.startswith("(") else label
+                self._colour_bar.set_label(f"{named}; grey: blocked" if shown.mask.any() else named)
         for obj in sorted(self.scene.objects, key=lambda o: state[o.name].position[2]):
             pose = state[obj.name]
             shade = self._shades[obj.name]
