@@ -158,7 +158,7 @@ class FakeMotion:
         if self.params["bad_input"]:
             raise InputError("scripted bad input")
         if self.params["timeout"]:
-            return MotionResult(StageStatus.TIMEOUT, failure=Failure(Stage.MOTION, "time_limit", "scripted"))
+            return MotionResult(StageStatus.TIMEOUT, failure=Failure(Stage.MOTION, "timeout", "scripted"))
         if self.calls <= self.params["fail_first"]:
             return MotionResult(StageStatus.FAILED, failure=Failure(Stage.MOTION, "no_path", "scripted", {"step": 1}))
         return MotionResult(StageStatus.OK, plan=request.plan)

@@ -206,7 +206,7 @@ def test_a_contradictory_goal_is_a_typed_no_plan(planner: FastDownwardPlanner) -
 def test_no_time_left_is_a_timeout(planner: FastDownwardPlanner) -> None:
     result = planner.plan(SymbolicPlanRequest(problem(1, NO_CUP_ON_TABLE), deadline=Deadline.after(0)))
     assert result.status is StageStatus.TIMEOUT and result.failure is not None
-    assert result.failure.reason == "time_limit"
+    assert result.failure.reason == "timeout"
 
 
 def test_the_memory_bound_is_a_typed_failure() -> None:
@@ -224,7 +224,7 @@ def test_the_time_bound_is_a_timeout() -> None:
     start = time.perf_counter()
     result = planner.plan(SymbolicPlanRequest(problem(40, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")))
     assert result.status is StageStatus.TIMEOUT and result.failure is not None
-    assert result.failure.reason == "time_limit"
+    assert result.failure.reason == "timeout"
     assert time.perf_counter() - start < 5.0
 
 

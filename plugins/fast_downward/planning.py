@@ -69,7 +69,7 @@ class UnifiedPlanner(ABC):
         geometry and respects what the failures taught, or why there is none."""
         seconds = request.deadline.bounded(self.params.time_limit)
         if seconds <= 0:
-            return self.failure(StageStatus.TIMEOUT, "time_limit", "no time left for symbolic planning", request)
+            return self.failure(StageStatus.TIMEOUT, "timeout", "no time left for symbolic planning", request)
         task = self.task(request)
         if task.frame.contradictory:
             return self.failure(StageStatus.FAILED, "unsolvable", "the goal contradicts itself", request)
@@ -161,7 +161,7 @@ class UnifiedPlanner(ABC):
                 return self.failure(StageStatus.FAILED, "exhausted", message, request)
             return self.failure(StageStatus.FAILED, "unsolvable", "the goal cannot be reached", request)
         if outcome is Outcome.TIMEOUT:
-            return self.failure(StageStatus.TIMEOUT, "time_limit", "the planner ran out of time", request, log)
+            return self.failure(StageStatus.TIMEOUT, "timeout", "the planner ran out of time", request, log)
         if outcome is Outcome.MEMOUT:
             limit = self.params.memory_limit_mb
             return self.failure(StageStatus.FAILED, "memory_limit", f"the planner needed over {limit} MB", request, log)
