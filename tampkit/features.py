@@ -28,6 +28,7 @@ UNARY_SIZE = 10
 
 SIZE_A = slice(0, 3)
 SIZE_B = slice(3, 6)
+SIZES = slice(SIZE_A.start, SIZE_B.stop)
 TRANSLATION = slice(6, 9)
 
 UNARY_POSITION = slice(3, 6)

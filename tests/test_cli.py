@@ -410,11 +410,27 @@ def test_an_unknown_config_choice_is_one_line_with_the_choices(tmp_path, args, m
             "predicates.params.predicates.above.bandwidth_candidates=[]: name one or more positive bandwidths",
         ),
         (
+            ["predicates.params.predicates.above.bandwidth=inf"],
+            "predicates.params.predicates.above.bandwidth=inf: must be a positive number",
+        ),
+        (
+            ["optimiser.params.penetration_weight=-1"],
+            "optimiser.params: penetration_weight, collision_margin and settle_limit must not be negative",
+        ),
+        (
             ["simulator.params.cup_wall=0.02"],
             "simulator.params.cup_wall=0.02, nest_offset=0.027: cup1: a cup 0.1 m high",
         ),
     ],
-    ids=["ompl-steps", "ompl-detour", "planner-time", "kde-candidates", "sapien-cup-design"],
+    ids=[
+        "ompl-steps",
+        "ompl-detour",
+        "planner-time",
+        "kde-candidates",
+        "kde-bandwidth",
+        "bfgs-weight",
+        "sapien-cup-design",
+    ],
 )
 def test_a_component_parameter_out_of_range_is_one_line_naming_it(tmp_path, settings, message):
     run = tampkit("+robot=kuka", "+scene=tray_a", "scene.cups=1", *settings, cwd=tmp_path)

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 from omegaconf import OmegaConf
-from tampkit_plugins.bfgs.optimiser import BfgsOptimiser
+from tampkit_plugins.bfgs.optimiser import BfgsOptimiser, _Setup
 from tampkit_plugins.bfgs.params import BfgsParams
 from tampkit_plugins.kde import build
 from tampkit_plugins.kde.labelling import Body, above, touching
@@ -93,3 +94,32 @@ def test_cups_put_on_the_crowded_tray_rest_on_it_where_the_raw_optimum_leaves_ai
         gaps[limit] = [final[o.name].position[2] - top for o in scene.movable]
     assert max(gaps[0.0]) > 2e-3
     assert all(0.0 <= gap < 5e-4 for gap in gaps[BfgsParams().settle_limit])
+
+
+def test_the_shipped_config_is_the_params_defaults() -> None:
+    shipped = OmegaConf.to_container(OmegaConf.load(resources.config_dir() / "optimiser" / "bfgs.yaml").params)
+    assert BfgsParams(**shipped) == BfgsParams()  # type: ignore[arg-type]
+
+
+def test_the_objectives_gradient_matches_finite_differences_with_a_mask_and_contact(model: PredicateModel) -> None:
+    goal = "(above cup tray) (touching cup tray) (above cup2 tray) (touching cup2 tray) (not (touching cup cup2))"
+    first = BfgsOptimiser(BfgsParams()).solve(_request(model, goal, 2, seed=1))
+    assert first.poses is not None
+    request = _request(model, goal, 2, seed=1, avoid=(GeometricState(first.poses),))
+    setup = _Setup.build(request, BfgsParams())
+    objective = setup.objective
+    # A quarter of a cup's width off the mask's centre, the cups pressed 5 mm into each other:
+    # every term of the objective is active.
+    (i, j), (cup, cup2) = setup.placed, (setup.objects[k] for k in setup.placed)
+    at = np.array(first.poses[cup.name].position) + np.array([0.25, 0.25, 0.0]) * cup.size[0]
+    beside = at + np.array([(cup.size[0] + cup2.size[0]) / 2 - 0.005, 0.0, 0.0])
+    point = objective.variables({i: at, j: beside})
+    evaluation = objective.evaluate(point)
+    assert max(evaluation.mask_values.values()) > 0.1
+    assert objective.contacts.penalty(objective.positions(point))[0] > 0
+    _, gradient = objective(point)
+    step = 1e-3
+    numeric = np.array(
+        [(objective(point + step * e)[0] - objective(point - step * e)[0]) / (2 * step) for e in np.eye(len(point))]
+    )
+    np.testing.assert_allclose(gradient, numeric, rtol=2e-3, atol=2e-3 * np.abs(numeric).max())

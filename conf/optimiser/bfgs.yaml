@@ -1,5 +1,6 @@
 # The reverse mapping (Section 3): BFGS over the placed objects' positions, random restarts from
-# positive examples until Pr(S|G) >= target or the budget is spent; masks (Eqs. 7-8) for
+# positive examples until Pr(S|G) >= target or the budget is spent; masks (Eqs. 7-8, each literal
+# multiplied by 1 - its strongest mask rather than reduced by it, which keeps it positive) for
 # geometric backtracking with a standard deviation of mask_scale x the moved object's size.
 # stop_probability: a BFGS run ends once Pr(S|G) reaches it (or it converges);
 # patience: restarts after the first valid solution below target; evaluations: objective

@@ -36,6 +36,8 @@ def build(context: ComponentContext) -> BfgsOptimiser:
         raise InputError("optimiser.params: stop_probability must lie in [target, 1]")
     if not (params.gradient_tolerance > 0 and params.time_limit > 0):
         raise InputError("optimiser.params: gradient_tolerance and time_limit must be positive")
+    if min(params.penetration_weight, params.collision_margin, params.settle_limit) < 0:
+        raise InputError("optimiser.params: penetration_weight, collision_margin and settle_limit must not be negative")
     return BfgsOptimiser(params)
 
 

@@ -9,14 +9,14 @@ keep on the lower cup's axis (within :data:`NEST_SLACK`).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 from tampkit_plugins.kde.labelling import NEST_RISE, ROUND_SHAPES
 
-from tampkit.model import Pose, WorldObject
+from tampkit.model import Atom, Pose, WorldObject
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
@@ -26,6 +26,18 @@ NEST_SLACK = 0.003
 
 RESTING_GAP = 2e-4
 """The gap (metres) below an object at which it counts as resting on what is beneath it."""
+
+
+def nesting_pairs(objects: Sequence[WorldObject], atoms: Iterable[Atom]) -> set[tuple[int, int]]:
+    """The (inner, outer) index pairs of the cups that ``atoms`` (holding) put
+    ``above`` another cup, that is, inside it: their overlap is no collision."""
+    index = {o.name: i for i, o in enumerate(objects)}
+    cups = {o.name for o in objects if o.type == "cup"}
+    return {
+        (index[atom.args[0]], index[atom.args[1]])
+        for atom in atoms
+        if atom.predicate == "above" and len(atom.args) == 2 and set(atom.args) <= cups
+    }
 
 
 @dataclass(frozen=True)

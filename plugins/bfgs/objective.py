@@ -2,6 +2,13 @@
 with the backtracking masks (Eqs. 7-8) and the interpenetration penalty, and
 its analytic gradient.
 
+A mask scales each literal's probability by ``1 - max_j K_j(G)`` rather than
+subtracting ``max_j K_j(G)`` from it as Eq. 8 writes: both leave a literal
+untouched far from every mask and drive it to zero at a mask's centre, but
+the difference can be negative, where its logarithm (the objective works in
+log space, to keep products of many small probabilities finite) is undefined
+and BFGS would have no gradient to follow out.
+
 Every literal's 17-D vector is assembled from the absolute poses (the paper's
 21-D search for three objects rather than the redundant 85-D one): only the
 translation ``T = p_A - p_B`` depends on the variables, so the gradient of a
@@ -59,12 +66,11 @@ class LiteralGroup:
 @dataclass(frozen=True)
 class Evaluation:
     """The objective's parts at one point: ``log Pr(S|G)`` without masks,
-    the masked log probability, the penetration penalty, and per literal its
-    probability of holding (``1 - Pr`` for a negated one) and largest mask value."""
+    the masked log probability, and per literal its probability of holding
+    (``1 - Pr`` for a negated one) and largest mask value."""
 
     log_probability: float
     masked_log_probability: float
-    penetration: float
     literal_probabilities: dict[Literal, float]
     mask_values: dict[Literal, float]
 
@@ -148,8 +154,8 @@ class Objective:
         return unary
 
     def _masks(self, group: LiteralGroup, varying: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Per literal: its largest mask value (Eq. 7), log (1 - that value) (Eq. 8) and the
-        gradient of the latter with respect to the varying columns."""
+        """Per literal: its largest mask value (Eq. 7), log (1 - that value) (the mask's
+        term, in place of Eq. 8's subtraction) and its gradient with respect to the varying columns."""
         rows = len(varying)
         values, log_mask, grad = np.zeros(rows), np.zeros(rows), np.zeros((rows, 3))
         if len(group.mask_rows) == 0:
@@ -232,8 +238,7 @@ class Objective:
             for literal, log_term, mask in zip(group.literals, log_terms, mask_values, strict=True):
                 probabilities[literal] = float(np.exp(log_term))
                 masks[literal] = float(mask)
-        penetration, _ = self.contacts.penalty(positions)
-        return Evaluation(log_probability, masked, penetration, probabilities, masks)
+        return Evaluation(log_probability, masked, probabilities, masks)
 
 
 def constant_features(

@@ -19,11 +19,12 @@ from typing import TYPE_CHECKING, Protocol, runtime_checkable
 import numpy as np
 import numpy.typing as npt
 from scipy.optimize import minimize
-from tampkit_plugins.bfgs.contact import ContactPairs, collisions, drop_onto_support
+from tampkit_plugins.bfgs.contact import ContactPairs, collisions, drop_onto_support, nesting_pairs
 from tampkit_plugins.bfgs.objective import Evaluation, LiteralGroup, Objective, constant_features
 from tampkit_plugins.bfgs.params import BfgsParams
 
 from tampkit.components import GeometryRequest, GeometryResult, PredicateModel, StageStatus
+from tampkit.features import SIZE_A, SIZES, TRANSLATION
 from tampkit.model import Failure, Literal, Pose, Stage, WorldObject
 from tampkit.timing import Deadline
 
@@ -246,15 +247,7 @@ class _Setup:
             request.fixed.poses[o.name] if o.name in request.fixed else request.scene.initial[o.name] for o in objects
         )
         placed = tuple(index[name] for name in request.place)
-        cup_types = {o.name for o in objects if o.type == "cup"}
-        nested = frozenset(
-            (index[lit.atom.args[0]], index[lit.atom.args[1]])
-            for lit in request.literals
-            if lit.positive
-            and lit.atom.predicate == "above"
-            and len(lit.atom.args) == 2
-            and set(lit.atom.args) <= cup_types
-        )
+        nested = frozenset(nesting_pairs(objects, (lit.atom for lit in request.literals if lit.positive)))
         groups = _groups(request, objects, poses, index, params)
         contacts = ContactPairs.build(objects, placed, set(nested))
         objective = Objective(request.model, objects, poses, placed, groups, contacts, params.penetration_weight)
@@ -275,7 +268,7 @@ class _Setup:
         pending = list(self.placed)
         for _ in range(len(pending) + 1):
             for i in list(pending):
-                options = [a for a in self.anchors[i] if a.j not in pending or a.j == i]
+                options = [a for a in self.anchors[i] if a.j not in pending]
                 if self.anchors[i] and not options:
                     continue
                 pending.remove(i)
@@ -388,8 +381,8 @@ def _matching_translations(model: PredicateModel, predicate: str, row: FloatArra
     if not isinstance(model, ExampleSource):
         return np.empty((0, 3))
     examples = model.positive_examples(predicate)
-    match = np.all(np.abs(examples[:, :6] - row[:6]) < 1e-6, axis=1)
-    rows: FloatArray = examples[match, 6:9]
+    match = np.all(np.abs(examples[:, SIZES] - row[SIZES]) < 1e-6, axis=1)
+    rows: FloatArray = examples[match, TRANSLATION]
     return rows
 
 
@@ -446,7 +439,7 @@ def _groups(
 
 
 def _pair_sizes(row: FloatArray, unary: bool) -> FloatArray:
-    sizes: FloatArray = row[:3] if unary else row[:6]
+    sizes: FloatArray = row[SIZE_A] if unary else row[SIZES]
     return sizes
 
 

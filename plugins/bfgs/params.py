@@ -7,7 +7,8 @@ from dataclasses import dataclass
 
 @dataclass
 class BfgsParams:
-    """How hard the optimiser tries and what it accepts.
+    """How hard the optimiser tries and what it accepts (the defaults are
+    ``conf/optimiser/bfgs.yaml``'s).
 
     ``restarts`` is the restart budget (each restart draws new initial poses
     from positive examples); the search stops early once ``Pr(S|G)`` reaches
@@ -36,13 +37,13 @@ class BfgsParams:
     restarts: int = 30
     target: float = 0.95
     stop_probability: float = 0.99
-    patience: int = 3
-    max_iterations: int = 200
-    evaluations: int = 100_000
+    patience: int = 1
+    max_iterations: int = 60
+    evaluations: int = 600
     gradient_tolerance: float = 1.0e-5
-    time_limit: float = 60.0
+    time_limit: float = 20.0
     mask_scale: float = 0.5
     mask_limit: float = 0.5
-    penetration_weight: float = 1.0e5
+    penetration_weight: float = 1.0e6
     collision_margin: float = 0.002
     settle_limit: float = 0.01

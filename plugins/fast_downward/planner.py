@@ -11,15 +11,10 @@ from tampkit_plugins.fast_downward.planning import Task, UnifiedPlanner
 from tampkit.components import SymbolicPlanRequest, SymbolicPlanResult
 
 
-class FastDownwardPlanner(UnifiedPlanner):
+class FastDownwardPlanner(UnifiedPlanner[FastDownwardParams]):
     """Plans with Fast Downward's translator and search binary, run through a fork server."""
 
     name = "fast_downward"
-    params_type = FastDownwardParams
-
-    def __init__(self, params: FastDownwardParams, movable: frozenset[str] = frozenset()) -> None:
-        super().__init__(params, movable)
-        self.fd_params = params
 
     def search(self, task: Task, request: SymbolicPlanRequest, seconds: float) -> SymbolicPlanResult:
         """One Fast Downward run on ``task``, its earlier plans and failures compiled in."""
@@ -28,7 +23,7 @@ class FastDownwardPlanner(UnifiedPlanner):
             self.toolchain,
             domain,
             self.problem_text(task, domain),
-            search=self.fd_params.search,
+            search=self.params.search,
             translate_options=self.params.translate_options,
             memory_limit_mb=self.params.memory_limit_mb,
             seconds=seconds,

@@ -12,6 +12,7 @@ from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Generic, TypeVar
 
 from tampkit_plugins.fast_downward.compile import PREFIX, check_phase
 from tampkit_plugins.fast_downward.domain import DomainText, domains
@@ -26,6 +27,8 @@ from tampkit_plugins.fast_downward.results import planner_failure
 from tampkit.components import StageStatus, SymbolicPlanRequest, SymbolicPlanResult, SymbolicProblem
 from tampkit.model import Atom, SymbolicAction, SymbolicPlan, SymbolicState
 
+ParamsT = TypeVar("ParamsT", bound=PlannerParams)
+
 
 @dataclass(frozen=True)
 class Task:
@@ -39,14 +42,14 @@ class Task:
     plans_so_far: int
 
 
-class UnifiedPlanner(ABC):
-    """A :class:`tampkit.components.SymbolicPlanner` on a domain read by unified-planning."""
+class UnifiedPlanner(ABC, Generic[ParamsT]):
+    """A :class:`tampkit.components.SymbolicPlanner` on a domain read by unified-planning,
+    with the parameters of its kind."""
 
     name = "?"
-    params_type: type[PlannerParams] = PlannerParams
     toolchain: Toolchain = FAST_DOWNWARD
 
-    def __init__(self, params: PlannerParams, movable: frozenset[str] = frozenset()) -> None:
+    def __init__(self, params: ParamsT, movable: frozenset[str] = frozenset()) -> None:
         self.params = params
         self.movable = movable
         self.placements = Placements.from_primitives(params.primitives)

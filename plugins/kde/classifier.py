@@ -106,11 +106,6 @@ class KdeClassifier:
         self._points_t = np.ascontiguousarray(np.vstack([self._pos.points, self._neg.points]).T)
         self._log_count_ratio = float(np.log(self._neg.count) - np.log(self._pos.count))
 
-    @property
-    def counts(self) -> tuple[int, int]:
-        """The numbers of positive and negative examples."""
-        return self._pos.count, self._neg.count
-
     def log_densities(self, features: FloatArray, *, gradient: bool = False) -> LogDensities:
         """``log K+`` and ``log K-`` at each row of ``features`` (N, D), see :class:`LogDensities`."""
         queries = np.asarray(features, dtype=np.float64) - self._centre

@@ -203,11 +203,6 @@ class ConditionalEvaluator:
         self._log_counts = np.log([len(groups.label) for groups in classes])
         self._extra: dict[tuple[int, ...], _Segments] = {}
 
-    @property
-    def size(self) -> int:
-        """How many kernel terms a call evaluates (when no atom needs every point)."""
-        return len(self._near.constant)
-
     def at(self, atom: int, values: FloatArray) -> FloatArray:
         """``log Pr`` of atom ``atom`` at many values (Q, k) of its varying columns, from the points
         kept for it (no bound check: for ranking candidate poses)."""

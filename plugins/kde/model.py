@@ -75,10 +75,13 @@ def learn_predicate(name: str, params: LearnedPredicateParams, threshold: float)
         if not candidates or not all(np.isfinite(h) and h > 0 for h in candidates):
             raise InputError(f"{where}.bandwidth_candidates={candidates}: name one or more positive bandwidths")
         bandwidth = choose_bandwidth(weighted, candidates, threshold)
-    elif params.bandwidth > 0:
+    elif np.isfinite(params.bandwidth) and params.bandwidth > 0:
         bandwidth = params.bandwidth
     else:
-        raise InputError(f"{where}.bandwidth: must be positive (or null to choose it by cross-validation)")
+        raise InputError(
+            f"{where}.bandwidth={params.bandwidth}: must be a positive number"
+            " (or null to choose it by cross-validation)"
+        )
     classifier = KdeClassifier(weighted.positives, weighted.negatives, bandwidth)
     return LearnedPredicate(signature, dataset, weights, bandwidth, classifier)
 

@@ -42,7 +42,6 @@ class DrawingWorker:
             os.setpriority(os.PRIO_PROCESS, self.process.pid, os.getpriority(os.PRIO_PROCESS, 0) + WORKER_NICENESS)
         self.owner = os.getpid()
         self._sent = 0.0
-        self._seconds = DRAW_SECONDS
         self._watchdog: threading.Timer | None = None
         self._finalizer = weakref.finalize(self, stop_own_process, self.process, self.owner, 0.0)
 
@@ -51,13 +50,12 @@ class DrawingWorker:
         """Whether the process runs (and belongs to this process, not to a fork of it)."""
         return self._finalizer.alive and self.owner == os.getpid() and self.process.poll() is None
 
-    def send(self, job: PicturesJob, seconds: float = DRAW_SECONDS) -> None:
+    def send(self, job: PicturesJob) -> None:
         """Have the worker start drawing ``job``; it must have finished
-        ``seconds`` from now, or it is stopped (see :meth:`answer`)."""
+        :data:`DRAW_SECONDS` from now, or it is stopped (see :meth:`answer`)."""
         assert self.process.stdin is not None
         self._sent = time.monotonic()
-        self._seconds = seconds
-        self._watchdog = threading.Timer(seconds, self.process.kill)
+        self._watchdog = threading.Timer(DRAW_SECONDS, self.process.kill)
         self._watchdog.start()
         with suppress(BrokenPipeError):  # the worker has ended: the answer says how
             pickle.dump(job, self.process.stdin)
@@ -77,8 +75,8 @@ class DrawingWorker:
             return failures
         self._finalizer.detach()
         stop_own_process(self.process, self.owner, grace=1.0)
-        if time.monotonic() - self._sent >= self._seconds:
-            return [f"the report worker drew nothing within {self._seconds:.0f} s and was stopped"]
+        if time.monotonic() - self._sent >= DRAW_SECONDS:
+            return [f"the report worker drew nothing within {DRAW_SECONDS:.0f} s and was stopped"]
         return [f"the report worker ended ({self._exit()})"]
 
     def _exit(self) -> str:

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 import numpy.typing as npt
-from tampkit_plugins.bfgs.contact import ContactPairs
+from tampkit_plugins.bfgs.contact import ContactPairs, nesting_pairs
 
 from tampkit.components import PredicateModel
 from tampkit.mapping import literals_for, log_probability_at
@@ -65,13 +65,7 @@ def blocked(
     object as ``state`` has them (into the cup ``symbolic`` nests it in, it may)."""
     objects = scene.objects
     index = {o.name: i for i, o in enumerate(objects)}
-    cups = {o.name for o in objects if o.type == "cup"}
-    nests = {
-        (index[moved], index[atom.args[1]])
-        for atom in symbolic.atoms
-        if atom.predicate == "above" and atom.args[0] == moved and len(atom.args) == 2 and set(atom.args) <= cups
-    }
-    pairs = ContactPairs.build(objects, [index[moved]], nests)
+    pairs = ContactPairs.build(objects, [index[moved]], nesting_pairs(objects, symbolic.atoms))
     scenes = np.repeat(np.array([state[o.name].position for o in objects])[None], len(positions), axis=0)
     scenes[:, index[moved]] = positions
     hits: npt.NDArray[np.bool_] = (pairs.overlaps(scenes)[:, ~pairs.nested] > BLOCKING_DEPTH).any(axis=1)

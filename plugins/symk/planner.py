@@ -43,16 +43,14 @@ class Enumeration:
         return self.found < self.wanted
 
 
-class SymkPlanner(UnifiedPlanner):
+class SymkPlanner(UnifiedPlanner[SymkParams]):
     """Plans with SymK, top-k."""
 
     name = "symk"
-    params_type = SymkParams
     toolchain = SYMK
 
     def __init__(self, params: SymkParams, movable: frozenset[str] = frozenset()) -> None:
         super().__init__(params, movable)
-        self.symk_params = params
         self._enumerations: dict[tuple[object, ...], Enumeration] = {}
 
     def search(self, task: Task, request: SymbolicPlanRequest, seconds: float) -> SymbolicPlanResult:
@@ -66,13 +64,13 @@ class SymkPlanner(UnifiedPlanner):
                 if found is not None:
                     return SymbolicPlanResult(StageStatus.OK, found)
                 solved = enumeration.outcome is Outcome.SOLVED
-                if not solved or enumeration.complete or enumeration.wanted >= self.symk_params.max_plans:
+                if not solved or enumeration.complete or enumeration.wanted >= self.params.max_plans:
                     outcome = Outcome.UNSOLVABLE if solved else enumeration.outcome
                     return self.engine_failure(task, outcome, request, enumeration.log)
             if limit.expired:
                 return self.engine_failure(task, Outcome.TIMEOUT, request)
-            wanted = self.symk_params.number_of_plans if enumeration is None else 4 * enumeration.wanted
-            enumeration = self._enumerate(task, min(wanted, self.symk_params.max_plans), limit.remaining())
+            wanted = self.params.number_of_plans if enumeration is None else 4 * enumeration.wanted
+            enumeration = self._enumerate(task, min(wanted, self.params.max_plans), limit.remaining())
             self._enumerations[key] = enumeration
 
     def _enumerate(self, task: Task, wanted: int, seconds: float) -> Enumeration:
@@ -88,14 +86,14 @@ class SymkPlanner(UnifiedPlanner):
             self.toolchain,
             domain,
             self.problem_text(plain, domain),
-            search=self.symk_params.search.format(number_of_plans=wanted),
+            search=self.params.search.format(number_of_plans=wanted),
             translate_options=self.params.translate_options,
             memory_limit_mb=self.params.memory_limit_mb,
             seconds=seconds,
         )
         plans = sorted(result.plans, key=lambda steps: (self._cost(steps), sorted(steps), steps))
         usable = plans
-        if len(plans) >= wanted and wanted < self.symk_params.max_plans:
+        if len(plans) >= wanted and wanted < self.params.max_plans:
             dearest = self._cost(plans[-1])
             usable = [p for p in plans if self._cost(p) < dearest]
         return Enumeration(wanted, result.outcome, result.log, len(plans), tuple(usable))
