@@ -9,11 +9,11 @@ directory, sets the memory bound (address space) and the time bound (CPU
 seconds), translates the request's domain and problem files to
 ``output.sas`` in-process, and replaces itself with the search binary, which
 writes ``sas_plan`` (SymK: ``sas_plan.1``, ``sas_plan.2``, ...); the output of
-both goes to ``log.txt``. The server waits
-for the child at most the wall-clock time bound (then kills it) and answers
-with the child's exit code, the signal that ended it, and whether it was killed
-for time. The exit codes are Fast Downward's (20/22 out of memory, 21/23 out of
-time, 10-12 unsolvable, 31 bad input).
+both goes to ``log.txt``. The server waits for the child at most the
+wall-clock time bound (then kills it) and answers with the child's exit
+``code`` (negative: the signal that ended it), ``killed_for_time`` and the CPU
+seconds it used, ``cpu_s``. The exit codes are Fast Downward's (20/22 out of
+memory, 21/23 out of time, 10-12 unsolvable, 31 bad input).
 
 The server imports nothing of tampkit or unified-planning, so that it starts
 in well under 0.1 s, and each child starts from its pristine state (the

@@ -21,7 +21,10 @@ class PlannerParams:
 
     ``time_limit`` (seconds) bounds every planner call and
     ``memory_limit_mb`` the translator and the search of each call;
-    ``learned_predicates`` are the predicates the geometry realises;
+    ``translate_options`` are passed to Fast Downward's translator (by
+    default :data:`BINARY_FACTS`); ``action_costs`` gives actions a cost other
+    than 1 (nesting a cup, ``stack``, costs 2, so that plans place cups
+    individually where they can); ``learned_predicates`` are the predicates the geometry realises;
     ``primitives`` is the domain's primitives map (the config interpolates
     ``${domain.primitives}``): its ``move`` entries say which argument of an
     action schema is the object it places. ``domain`` (``${domain.pddl}``),
