@@ -31,6 +31,7 @@ from tampkit import testing
 from tampkit.components import ComponentContext, ComponentKind, MotionRequest, StageStatus
 from tampkit.errors import InputError
 from tampkit.model import GeometricState, Pose, PrimitiveKind, Scene, WorldObject
+from tampkit.results import RunStatus
 
 sys.path.insert(0, str(Path(__file__).with_name("data")))
 from motion_plans import load, pick_and_place, saucer_plan, tray_plan
@@ -324,12 +325,14 @@ def _clearances(planner: Any, result: Any, scene: Scene, obstacle: str) -> list[
     return smallest
 
 
-def test_every_motion_keeps_the_clearance_from_a_fixed_block_beside_the_place() -> None:
-    """A fixed block 5 mm beside where a cup is put down: the grasp, the carry, the lowering and
-    the release keep ``clearance`` from it, and so does the cup until it is lowered (the geometry
-    put it next to the block)."""
+@pytest.mark.parametrize("gap", [0.005, 0.0], ids=["5mm", "touching"])
+def test_every_motion_keeps_the_clearance_from_a_fixed_block_beside_the_place(gap: float) -> None:
+    """A fixed block 5 mm beside where a cup is put down, or touching it (no surface the cup
+    stands on, for all that): the grasp, the carry, the lowering and the release keep
+    ``clearance`` from it, and so does the cup until it is lowered (the geometry put it next to
+    the block)."""
     scene, robot = load("tray_a")
-    blocked = _with_obstacle(scene, "block", (0.05 + 0.04 + 0.005 + 0.05, 0.0, 0.74), (0.1, 0.1, 0.05))
+    blocked = _with_obstacle(scene, "block", (0.05 + 0.04 + gap + 0.05, 0.0, 0.74), (0.1, 0.1, 0.05))
     plan = pick_and_place(blocked, {"cup3": Pose((0.05, 0.0, 0.74))})
     clearance = OmplParams().clearance
     planner = _planner(blocked, robot)
@@ -382,3 +385,18 @@ def test_a_via_path_making_a_long_detour_gives_way_to_a_quicker_planned_path() -
     assert quicker.status != "via"
     assert duration(quicker.path, 1.0) < duration(np.array([start, *detour[0], goal]), 1.0)
     assert checker.valid(densify(quicker.path, 0.02)).all()
+
+
+@pytest.mark.parametrize("gap", [0.005, 0.0, -0.001], ids=["5mm", "touching", "pressed"])
+def test_an_obstacle_beside_a_placed_cup_is_no_surface_it_stands_on(gap: float) -> None:
+    scene, robot = load("tray_a")
+    blocked = _with_obstacle(scene, "block", (0.05 + 0.04 + gap + 0.05, 0.0, 0.74), (0.1, 0.1, 0.05))
+    plan = pick_and_place(blocked, {"cup3": Pose((0.05, 0.0, 0.74))})
+    assert _planner(blocked, robot)._surfaces(plan) == {"table", "tray"}
+
+
+def test_a_cup_put_down_against_a_fixed_block_leaves_the_fingers_clear_of_it() -> None:
+    """The geometry puts cup3 against tray B's block; a plan that took the block for a surface
+    the cup stands on let a finger touch it in the physics check, a geometric backtrack."""
+    result = testing.run(["+robot=kuka", "+scene=tray_b", "scene.cups=3", "seed=3"])
+    assert result.status is RunStatus.SOLVED and result.geometric_backtracks == 0, result.failures

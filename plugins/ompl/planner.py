@@ -691,19 +691,23 @@ class OmplMotionPlanner:
 
     def _surfaces(self, plan: GeometricPlan) -> frozenset[str]:
         """The fixed objects that a movable one stands on at the start or the end of ``plan``
-        (the table, the tray): their boxes overlap once the movable one's is lowered by
-        ``clearance``."""
+        (the table, the tray): their top lies within ``clearance`` of its bottom, under its
+        footprint shrunk by ``clearance`` (an obstacle it stands beside is no surface)."""
         fixed = [o for o in self.scene.objects if not o.movable]
         ends = (plan.initial.poses, plan.steps[-1].state.poses if plan.steps else plan.initial.poses)
         resting = [object_solid(o, poses[o.name]) for poses in ends for o in self.scene.movable]
         if not fixed or not resting:
             return frozenset()
-        below = np.array([0.0, 0.0, self.params.clearance])
-        low, high = _world_boxes(resting)
-        low, high = low - below, high - below
-        fixed_low, fixed_high = _world_boxes([object_solid(o, plan.initial.poses[o.name]) for o in fixed])
-        touching = np.all((low[:, None] <= fixed_high[None]) & (fixed_low[None] <= high[:, None]), axis=2)
-        return frozenset(o.name for o, rests in zip(fixed, touching.any(axis=0), strict=True) if rests)
+        clearance = self.params.clearance
+        low, high = (corners[:, None] for corners in _world_boxes(resting))
+        fixed_low, fixed_high = (
+            corners[None] for corners in _world_boxes([object_solid(o, plan.initial.poses[o.name]) for o in fixed])
+        )
+        under = np.all(
+            (low[..., :2] + clearance < fixed_high[..., :2]) & (fixed_low[..., :2] < high[..., :2] - clearance), axis=2
+        )
+        stands_on = under & (np.abs(fixed_high[..., 2] - low[..., 2]) <= clearance)
+        return frozenset(o.name for o, rests in zip(fixed, stands_on.any(axis=0), strict=True) if rests)
 
     def _start_in_collision(self, index: int, name: str, checker: CollisionChecker, q: FloatArray) -> Failure:
         pairs = checker.collisions(q)
