@@ -19,7 +19,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from tampkit.components import ComponentKind
-from tampkit.model import Stage
 from tampkit.plugins import PluginHost, PluginLoadError
 from tampkit.results import ExitCode, RunResult
 
@@ -40,7 +39,7 @@ _exit_codes: list[ExitCode] = []
 
 def exit_code(result: RunResult) -> ExitCode:
     """The process exit code for a run's result."""
-    if result.reason is not None and result.reason.stage is Stage.SETUP:
+    if result.reason is not None and result.reason.bad_input:
         return ExitCode.BAD_INPUT
     return ExitCode.for_status(result.status)
 
@@ -213,7 +212,10 @@ def _config_options_first(arguments: list[str]) -> list[str]:
     rest = iter(arguments)
     for argument in rest:
         if argument in _CONFIG_OPTIONS:
-            options += [argument, next(rest, "")]
+            value = next(rest, None)
+            if value is None:  # left last, for Hydra's parser to say that it lacks its value
+                return [*options, *others, argument]
+            options += [argument, value]
         elif argument.startswith(tuple(f"{option}=" for option in _CONFIG_OPTIONS)):
             options.append(argument)
         else:

@@ -14,7 +14,9 @@ Two sorts of hook:
   config then picks one of each kind by name.
 * **Observers** (the ``tampkit_on_*`` hooks): every plugin implementing one is
   called, in turn, as the run progresses. Observers must not change the run;
-  their return values are ignored. Use them for logging, progress displays and
+  their return values are ignored, and one that raises is logged as a
+  warning naming its plugin while the run goes on (so they take no
+  ``wrapper``/``hookwrapper``). Use them for logging, progress displays and
   reports.
 """
 

@@ -95,8 +95,8 @@ def scene_from_config(node: Mapping[str, Any]) -> Scene:
         poses[object_name] = _pose(spec["pose"], f"{where}.pose")
     try:
         return Scene(name=name, objects=tuple(objects), initial=GeometricState(poses), goal=node["goal"])
-    except ValueError as error:
-        raise InputError(f"scene {name!r}: {error}") from error
+    except ValueError as error:  # its message names the scene
+        raise InputError(str(error)) from error
 
 
 def robot_from_config(node: Mapping[str, Any]) -> RobotSpec:
@@ -119,9 +119,13 @@ def robot_from_config(node: Mapping[str, Any]) -> RobotSpec:
             )
             for arm_name, arm in node["arms"].items()
         )
-        return RobotSpec(name, urdf, _pose(node["base"], "robot.base"), arms, node["arm"])
+        base = _pose(node["base"], "robot.base")
     except ValueError as error:
         raise InputError(f"robot {name!r}: {error}") from error
+    try:
+        return RobotSpec(name, urdf, base, arms, node["arm"])
+    except ValueError as error:  # its message names the robot
+        raise InputError(str(error)) from error
 
 
 def domain_from_config(node: Mapping[str, Any]) -> DomainSpec:

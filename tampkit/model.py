@@ -16,6 +16,7 @@ Conventions, fixed for the whole framework:
 from __future__ import annotations
 
 import math
+import traceback
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field, fields, replace
 from enum import StrEnum
@@ -351,6 +352,14 @@ class Stage(StrEnum):
     SIMULATION = "simulation"
 
 
+BAD_INPUT = "bad_input"
+"""The reason of a failure caused by the input (the config, the scene, a file
+it names); the message names the culprit."""
+
+EXCEPTION = "exception"
+"""The reason of a failure where a component raised; the traceback is in the details."""
+
+
 @dataclass(frozen=True)
 class Failure:
     """Why a stage failed: ``reason`` is a short stable code (``no_path``,
@@ -367,6 +376,17 @@ class Failure:
         object.__setattr__(self, "details", _frozen_mapping(self.details))
 
     __reduce__ = _reduce_with_dicts
+
+    @property
+    def bad_input(self) -> bool:
+        """Whether the input caused it (rather than a component or the task)."""
+        return self.reason == BAD_INPUT
+
+    @classmethod
+    def of_exception(cls, stage: Stage, error: BaseException) -> Failure:
+        """The failure for a component that raised ``error`` during ``stage``."""
+        trace = "".join(traceback.format_exception(error))
+        return cls(stage, EXCEPTION, f"{type(error).__name__}: {error}", {"traceback": trace})
 
     def to_dict(self) -> dict[str, Any]:
         """The failure as JSON: stage, reason, message and details."""

@@ -6,7 +6,6 @@ The driver knows only the component protocols of :mod:`tampkit.components`.
 from __future__ import annotations
 
 import time
-import traceback
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import partial
@@ -29,7 +28,17 @@ from tampkit.components import (
 from tampkit.errors import InputError
 from tampkit.loading import DomainSpec
 from tampkit.mapping import classify
-from tampkit.model import Atom, Failure, GeometricPlan, GeometricState, Scene, Stage, SymbolicPlan, SymbolicState
+from tampkit.model import (
+    BAD_INPUT,
+    Atom,
+    Failure,
+    GeometricPlan,
+    GeometricState,
+    Scene,
+    Stage,
+    SymbolicPlan,
+    SymbolicState,
+)
 from tampkit.regression import Batch, regress
 from tampkit.results import BacktrackEvent, BacktrackKind, RunResult, RunStatus, StageReport, StageTimes
 from tampkit.robot import RobotSpec
@@ -96,13 +105,8 @@ def _crash_failure(crash: _StageCrash) -> Failure:
     crash of the stage, with its traceback."""
     error = crash.error
     if isinstance(error, InputError):
-        return Failure(Stage.SETUP, "bad_input", str(error), {"stage": crash.stage.value})
-    return Failure(
-        crash.stage,
-        "exception",
-        f"{type(error).__name__}: {error}",
-        {"traceback": "".join(traceback.format_exception(error))},
-    )
+        return Failure(Stage.SETUP, BAD_INPUT, str(error), {"stage": crash.stage.value})
+    return Failure.of_exception(crash.stage, error)
 
 
 def static_facts(scene: Scene, domain: DomainSpec) -> SymbolicState:

@@ -14,6 +14,7 @@ Core code never calls ``pm.hook`` itself: it goes through :class:`PluginHost`.
 from __future__ import annotations
 
 import importlib
+import logging
 import os
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
@@ -27,6 +28,17 @@ from tampkit import hookspecs
 from tampkit.registry import ComponentRegistry, ComponentSpec
 from tampkit.results import BacktrackEvent, RunResult, StageReport
 from tampkit.run_context import RunInfo
+
+_log = logging.getLogger(__name__)
+
+OBSERVER_HOOKS = (
+    "tampkit_on_setup",
+    "tampkit_on_run_start",
+    "tampkit_on_stage_end",
+    "tampkit_on_backtrack",
+    "tampkit_on_run_end",
+)
+"""The hooks that tell plugins what happens; one that raises does not stop the run."""
 
 ENTRY_POINT_GROUP = "tampkit"
 ONLY_VARIABLE = "TAMPKIT_PLUGINS"
@@ -119,6 +131,13 @@ class PluginHost:
             manager.check_pending()
         except pluggy.PluginValidationError as error:
             raise PluginLoadError(f"plugin {error.plugin!r}: {error}") from error
+        for hook_name in OBSERVER_HOOKS:
+            for implementation in getattr(manager.hook, hook_name).get_hookimpls():
+                if implementation.hookwrapper or implementation.wrapper:
+                    raise PluginLoadError(
+                        f"plugin {implementation.plugin_name!r}: {hook_name} is an observer hook, called plainly;"
+                        " it takes no wrapper"
+                    )
         return cls(manager, distributions)
 
     def plugins(self) -> list[PluginInfo]:
@@ -131,20 +150,32 @@ class PluginHost:
 
     def on_setup(self, output_dir: Path | None, output: Mapping[str, Any]) -> None:
         """Call every plugin's ``tampkit_on_setup``."""
-        self._manager.hook.tampkit_on_setup(output_dir=output_dir, output=output)
+        self._notify("tampkit_on_setup", output_dir=output_dir, output=output)
 
     def on_run_start(self, run: RunInfo) -> None:
         """Call every plugin's ``tampkit_on_run_start``."""
-        self._manager.hook.tampkit_on_run_start(run=run)
+        self._notify("tampkit_on_run_start", run=run)
 
     def on_stage_end(self, report: StageReport) -> None:
         """Call every plugin's ``tampkit_on_stage_end``."""
-        self._manager.hook.tampkit_on_stage_end(report=report)
+        self._notify("tampkit_on_stage_end", report=report)
 
     def on_backtrack(self, event: BacktrackEvent) -> None:
         """Call every plugin's ``tampkit_on_backtrack``."""
-        self._manager.hook.tampkit_on_backtrack(event=event)
+        self._notify("tampkit_on_backtrack", event=event)
 
     def on_run_end(self, result: RunResult, output_dir: Path | None) -> None:
         """Call every plugin's ``tampkit_on_run_end``."""
-        self._manager.hook.tampkit_on_run_end(result=result, output_dir=output_dir)
+        self._notify("tampkit_on_run_end", result=result, output_dir=output_dir)
+
+    def _notify(self, hook_name: str, **arguments: Any) -> None:
+        """Call an observer hook's implementations in pluggy's order; one that
+        raises is logged in one line naming its plugin, and the run goes on
+        (observers must not change it)."""
+        for implementation in reversed(getattr(self._manager.hook, hook_name).get_hookimpls()):
+            try:
+                implementation.function(**{name: arguments[name] for name in implementation.argnames})
+            except Exception as error:
+                _log.warning(
+                    "plugin %r failed in %s: %s: %s", implementation.plugin_name, hook_name, type(error).__name__, error
+                )

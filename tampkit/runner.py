@@ -9,13 +9,14 @@ from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import MissingMandatoryValue
 
 from tampkit import resources
 from tampkit.assembly import build_component
 from tampkit.components import ComponentContext, ComponentKind
 from tampkit.errors import InputError
 from tampkit.loading import domain_from_config, robot_from_config, scene_from_config
-from tampkit.model import Failure, Stage
+from tampkit.model import BAD_INPUT, Failure, Stage
 from tampkit.pipeline import Components, Driver, Limits
 from tampkit.plugins import PluginHost, PluginLoadError
 from tampkit.results import RunResult, RunStatus
@@ -32,13 +33,22 @@ def _required(cfg: DictConfig, group: str) -> Mapping[str, Any]:
     node = cfg.get(group)
     if node is None:
         raise InputError(f"no {group} selected: add +{group}=NAME (available: {', '.join(choices(group))})")
-    container = OmegaConf.to_container(node, resolve=True)
+    container = _plain(node)
     assert isinstance(container, dict)
     return {str(k): v for k, v in container.items()}
 
 
 def _plain(node: Any) -> Any:
-    return OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
+    """``node`` as plain Python, interpolations resolved; a value left missing
+    (``???``) is bad input naming its key."""
+    if not isinstance(node, DictConfig):
+        return node
+    try:
+        return OmegaConf.to_container(node, resolve=True, throw_on_missing=True)
+    except MissingMandatoryValue as error:
+        key = error.full_key or "a key"
+        hint = " (docs/scenes.md lists a scene's keys)" if key.startswith("scene.") else ""
+        raise InputError(f"{key}: missing{hint}") from None
 
 
 def _limits_from_config(cfg: DictConfig) -> Limits:
@@ -64,6 +74,8 @@ def build_driver(cfg: DictConfig, host: PluginHost, output_dir: Path | None) -> 
     scene = scene_from_config(_required(cfg, "scene"))
     domain = domain_from_config(_plain(cfg.domain))
     limits = _limits_from_config(cfg)
+    if cfg.seed < 0:
+        raise InputError(f"seed={cfg.seed}: must be 0 or more (numpy's generators take no negative seed)")
     context = ComponentContext(params={}, scene=scene, robot=robot, seed=cfg.seed, output_dir=output_dir)
     built: dict[ComponentKind, object | None] = {}
     for kind in ComponentKind:
@@ -90,8 +102,8 @@ def build_driver(cfg: DictConfig, host: PluginHost, output_dir: Path | None) -> 
     )
 
 
-def setup_failure(cfg: DictConfig, error: Exception) -> RunResult:
-    """The result of a run that could not start."""
+def setup_failure(cfg: DictConfig, failure: Failure) -> RunResult:
+    """The result of a run that could not start, for ``failure``."""
     scene = cfg.get("scene")
     robot = cfg.get("robot")
     return RunResult(
@@ -99,7 +111,7 @@ def setup_failure(cfg: DictConfig, error: Exception) -> RunResult:
         scene=scene.get("name", "?") if scene is not None and not OmegaConf.is_missing(scene, "name") else "?",
         robot=robot.get("name") if robot is not None and not OmegaConf.is_missing(robot, "name") else None,
         seed=cfg.get("seed", 0),
-        failures=(Failure(Stage.SETUP, "bad_input", str(error)),),
+        failures=(failure,),
     )
 
 
@@ -116,19 +128,27 @@ def write_result(result: RunResult, output_dir: Path) -> Path:
 
 def execute(cfg: DictConfig, output_dir: Path | None, host: PluginHost | None = None) -> RunResult:
     """Run the config's task and, with an ``output_dir``, write ``result.json``
-    and tell the ``tampkit_on_run_end`` observers. Never raises for bad input:
-    that becomes an ``error`` result whose failure names the culprit."""
+    and tell the ``tampkit_on_run_end`` observers. Never raises for bad input
+    or a component that fails to build: that becomes an ``error`` result whose
+    failure names the culprit (or holds the traceback)."""
     try:
         host = host or PluginHost.load()
+    except PluginLoadError as error:
+        return _finish(setup_failure(cfg, Failure(Stage.SETUP, BAD_INPUT, str(error))), output_dir, None)
+    try:
         host.on_setup(output_dir, _plain(cfg.output))
         driver = build_driver(cfg, host, output_dir)
     except (InputError, PluginLoadError) as error:
-        result = setup_failure(cfg, error)
-        if output_dir is not None:
-            write_result(result, output_dir)
-        return result
-    result = driver.run()
+        return _finish(setup_failure(cfg, Failure(Stage.SETUP, BAD_INPUT, str(error))), output_dir, host)
+    except Exception as error:  # a component's factory (a plugin's code) crashed
+        return _finish(setup_failure(cfg, Failure.of_exception(Stage.SETUP, error)), output_dir, host)
+    return _finish(driver.run(), output_dir, host)
+
+
+def _finish(result: RunResult, output_dir: Path | None, host: PluginHost | None) -> RunResult:
+    """Write ``result`` and tell the observers (when the plugins loaded)."""
     if output_dir is not None:
         write_result(result, output_dir)
-    host.on_run_end(result, output_dir)
+    if host is not None:
+        host.on_run_end(result, output_dir)
     return result

@@ -210,8 +210,14 @@ def _tray(row: dict[str, Any]) -> tuple[str, int] | None:
 
 def _tray_jobs(rows: Sequence[dict[str, Any]]) -> list[tuple[dict[str, Any], tuple[str, int]]]:
     """The jobs on tray scenes with their (tray, cups), in table order."""
-    ordered = sorted(rows, key=lambda r: (str(r["robot"]), str(r["scene"]), str(r["cups"]), str(r["seed"])))
+    ordered = sorted(rows, key=lambda r: (str(r["robot"]), str(r["scene"]), _numeric(r["cups"]), _numeric(r["seed"])))
     return [(row, key) for row in ordered if (key := _tray(row)) is not None]
+
+
+def _numeric(value: object) -> tuple[int, str]:
+    """A sort key that puts numbers in numeric order (2 before 10), anything else after them."""
+    text = str(value)
+    return (int(text), "") if text.lstrip("-").isdigit() else (sys.maxsize, text)
 
 
 def _ratio(paper: float | None, ours: object) -> float | str:

@@ -143,10 +143,13 @@ class StageParams:
     crash: bool = False
     bad_input: bool = False
     """Raise :class:`InputError`, as a component that checks its input lazily would."""
+    crash_when_built: bool = False
 
 
 class FakeMotion:
     def __init__(self, context: ComponentContext) -> None:
+        if context.params["crash_when_built"]:
+            raise ValueError("scripted crash while building")
         self.params = context.params
         self.calls = 0
 
@@ -164,6 +167,15 @@ class FakeMotion:
         return MotionResult(StageStatus.OK, plan=request.plan)
 
 
+@dataclass
+class SimulatorParams:
+    fail_first: int = 0
+    """Drop a cup in this many calls before replaying the plan faithfully."""
+    timeout: bool = False
+    refuse: bool = False
+    """Fail every call, as a plan the physics cannot execute."""
+
+
 class FakeSimulator:
     def __init__(self, context: ComponentContext) -> None:
         self.params = context.params
@@ -172,6 +184,11 @@ class FakeSimulator:
     def simulate(self, request: SimulationRequest) -> SimulationResult:
         CALLS["simulator"].append(request)
         self.calls += 1
+        if self.params["timeout"]:
+            return SimulationResult(StageStatus.TIMEOUT, failure=Failure(Stage.SIMULATION, "timeout", "scripted"))
+        if self.params["refuse"]:
+            failure = Failure(Stage.SIMULATION, "fell", "scripted", {"step": 2})
+            return SimulationResult(StageStatus.FAILED, failure=failure)
         states = tuple(step.state for step in request.plan.steps)
         if self.calls <= self.params["fail_first"]:
             first = request.plan.steps[1].state
@@ -187,7 +204,7 @@ def tampkit_register_components(registry: ComponentRegistry) -> None:
     registry.add(ComponentKind.PREDICATE_MODEL, "fake", FakePredicates, description="geometric rule")
     registry.add(ComponentKind.GEOMETRY_OPTIMISER, "fake", FakeOptimiser, params=OptimiserParams, description="grid")
     registry.add(ComponentKind.MOTION_PLANNER, "fake", FakeMotion, params=StageParams, description="scripted")
-    registry.add(ComponentKind.SIMULATOR, "fake", FakeSimulator, params=StageParams, description="replays the plan")
+    registry.add(ComponentKind.SIMULATOR, "fake", FakeSimulator, params=SimulatorParams, description="replays the plan")
 
 
 FAKE_ARM = Path(__file__).parent / "data" / "fake_arm.urdf"

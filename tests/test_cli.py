@@ -129,6 +129,19 @@ def test_no_plan_and_timeout_have_their_own_exit_codes(tmp_path):
     assert_clean_error(timeout, 4, "timeout")
 
 
+def test_a_component_crashing_while_built_exits_1_with_one_line_and_its_result(tmp_path):
+    out = tmp_path / "run"
+    run = tampkit("++motion.params.crash_when_built=true", f"hydra.run.dir={out}", cwd=tmp_path, fakes=True)
+    assert_clean_error(run, 1, "setup failed (exception): ValueError: scripted crash while building")
+    assert run.stderr.count("\n") == 1, run.stderr
+    assert json.loads((out / "result.json").read_text())["failures"][0]["reason"] == "exception"
+
+
+def test_a_negative_seed_is_bad_input(tmp_path):
+    run = tampkit("seed=-1", cwd=tmp_path, fakes=True)
+    assert_clean_error(run, 2, "tampkit: error: seed=-1: must be 0 or more")
+
+
 def test_multirun_summarises_every_job_even_when_some_crash(tmp_path):
     sweep = tmp_path / "sweep"
     run = tampkit(
@@ -238,6 +251,17 @@ def test_a_misspelt_key_in_a_user_scene_is_one_line_with_the_allowed_keys(tmp_pa
     )
     assert_clean_error(run, 2)
     assert run.stderr == message
+
+
+@pytest.mark.parametrize(
+    ("missing", "key"),
+    [("    type: tray\n", "scene.objects.tray.type"), ("    size: [0.40, 0.30, 0.02]\n", "scene.objects.tray.size")],
+)
+def test_a_key_left_out_of_a_user_scenes_object_is_named(tmp_path, missing, key):
+    conf = user_scene(tmp_path, "lacking", TRAY_A.replace(missing, "", 1))
+    run = tampkit("+robot=kuka", "+scene=lacking", f"hydra.searchpath=[file://{conf}]", cwd=tmp_path)
+    assert_clean_error(run, 2, f"tampkit: error: {key}: missing")
+    assert run.stderr.count("\n") == 1, run.stderr
 
 
 def test_a_misspelt_override_is_one_line_with_the_allowed_keys(tmp_path):
@@ -446,8 +470,8 @@ def test_a_component_parameter_out_of_range_is_one_line_naming_it(tmp_path, sett
             "in scene/mine: scene.objects.cup1.movable: Value 'maybe' is not a valid bool",
         ),
         (("size: [0.40, 0.30, 0.02]", "size: big"), "in scene/mine: scene.objects.tray.size: must be a list"),
-        (("name: tray_a\n", ""), "scene.name: missing: a scene names itself and its goal"),
-        (("goal: ", "# goal: "), "scene.goal: missing: a scene names itself and its goal"),
+        (("name: tray_a\n", ""), "scene.name: missing (docs/scenes.md lists a scene's keys)"),
+        (("goal: ", "# goal: "), "scene.goal: missing (docs/scenes.md lists a scene's keys)"),
     ],
     ids=["bool", "list", "no-name", "no-goal"],
 )
@@ -501,3 +525,8 @@ def test_config_dir_may_go_between_overrides(tmp_path):
     )
     assert run.returncode == 0, run.stderr
     assert json.loads((tmp_path / "run" / "result.json").read_text())["status"] == "solved"
+
+
+def test_a_config_dir_without_its_value_is_refused(tmp_path):
+    run = tampkit("+robot=kuka", "+scene=tray_a", "--config-dir", cwd=tmp_path)
+    assert_clean_error(run, 2, "argument --config-dir/-cd: expected one argument")

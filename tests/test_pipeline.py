@@ -11,6 +11,7 @@ from fake_plugin import CALLS, FAKE_OVERRIDES
 from tampkit import hookimpl, testing
 from tampkit.cli import exit_code
 from tampkit.model import Atom, Stage
+from tampkit.plugins import PluginLoadError
 from tampkit.results import ExitCode, RunStatus
 
 
@@ -118,6 +119,31 @@ def test_stage_timeout_ends_the_run_as_timeout():
     assert result.simulation is None
 
 
+def test_a_simulation_timeout_ends_the_run_as_timeout_with_the_plan():
+    result = run("++simulator.params.timeout=true")
+    assert result.status is RunStatus.TIMEOUT and result.reason.stage is Stage.SIMULATION
+    assert result.geometric_plan is not None and result.simulation is None
+
+
+def test_a_plan_the_physics_always_refuses_backtracks_until_the_limits():
+    result = run("++simulator.params.refuse=true", "backtrack.geometric=1", "backtrack.symbolic=1")
+    assert result.status is RunStatus.NO_PLAN
+    # two plans, each with one geometric backtrack: four physics checks, every one failed
+    assert len(CALLS["simulator"]) == 4
+    assert [f.reason for f in result.failures if f.stage is Stage.SIMULATION] == ["fell"] * 4
+    assert (result.geometric_backtracks, result.symbolic_backtracks) == (2, 1)
+
+
+def test_a_component_that_crashes_while_built_gives_an_error_result_with_its_traceback(tmp_path):
+    result = run("++motion.params.crash_when_built=true", tmp_path=tmp_path)
+    assert result.status is RunStatus.ERROR
+    assert (result.reason.stage, result.reason.reason) == (Stage.SETUP, "exception")
+    assert result.reason.message == "ValueError: scripted crash while building"
+    assert "Traceback" in result.reason.details["traceback"]
+    assert exit_code(result) is ExitCode.ERROR
+    assert json.loads((tmp_path / "result.json").read_text())["status"] == "error"
+
+
 def test_budget_exhausted_before_a_stage_is_a_timeout(tmp_path):
     result = run("budget.seconds=0.000001", tmp_path=tmp_path)
     assert result.status is RunStatus.TIMEOUT
@@ -191,3 +217,39 @@ def test_observers_hear_every_stage_and_backtrack():
         ("simulation", "ok"),
         ("end", "solved"),
     ]
+
+
+def test_an_observer_that_raises_is_logged_and_the_run_goes_on_for_every_observer(tmp_path, caplog):
+    heard = []
+
+    class Broken:
+        @hookimpl
+        def tampkit_on_stage_end(self, report):
+            raise RuntimeError("observer bug")
+
+        @hookimpl
+        def tampkit_on_run_end(self, result, output_dir):
+            raise RuntimeError("observer bug at the end")
+
+    class Listener:
+        @hookimpl
+        def tampkit_on_run_end(self, result, output_dir):
+            heard.append(result.status)
+
+    plugins = {"fake": fake_plugin, "broken": Broken(), "listener": Listener()}
+    result = testing.run(FAKE_OVERRIDES, plugins=plugins, output_dir=tmp_path)
+    assert result.status is RunStatus.SOLVED and heard == [RunStatus.SOLVED]
+    assert json.loads((tmp_path / "result.json").read_text())["status"] == "solved"
+    warnings = [r.getMessage() for r in caplog.records if r.levelname == "WARNING"]
+    assert "plugin 'broken' failed in tampkit_on_stage_end: RuntimeError: observer bug" in warnings
+    assert "plugin 'broken' failed in tampkit_on_run_end: RuntimeError: observer bug at the end" in warnings
+
+
+def test_an_observer_hook_wrapper_is_a_load_error():
+    class Wrapping:
+        @hookimpl(wrapper=True)
+        def tampkit_on_run_end(self, result, output_dir):
+            return (yield)
+
+    with pytest.raises(PluginLoadError, match="'wrapping': tampkit_on_run_end is an observer hook"):
+        testing.run(FAKE_OVERRIDES, plugins={"fake": fake_plugin, "wrapping": Wrapping()})

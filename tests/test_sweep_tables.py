@@ -25,6 +25,7 @@ def make_job(
     cups: int = 4,
     solved: bool = True,
     limits: tuple[int, int] = (3, 4),
+    seed: int = 0,
 ) -> None:
     """Write job ``number`` of ``sweep``: its Hydra files (backtracking ``limits``,
     geometric and symbolic) and a result on ``scene`` with ``cups`` cups, solved
@@ -32,7 +33,7 @@ def make_job(
     job = sweep / str(number)
     (job / ".hydra").mkdir(parents=True)
     OmegaConf.save(OmegaConf.create(overrides), job / ".hydra" / "overrides.yaml")
-    config = {"seed": 0, "backtrack": {"geometric": limits[0], "symbolic": limits[1]}, "budget": {"seconds": 600}}
+    config = {"seed": seed, "backtrack": {"geometric": limits[0], "symbolic": limits[1]}, "budget": {"seconds": 600}}
     OmegaConf.save(OmegaConf.create(config), job / ".hydra" / "config.yaml")
     names = [f"cup{i + 1}" for i in range(cups)]
     states = [[f"(above {name} tray)" for name in names]]
@@ -41,7 +42,7 @@ def make_job(
         "status": "solved" if solved else "no_plan",
         "scene": scene,
         "robot": "kuka",
-        "seed": 0,
+        "seed": seed,
         "objects": {"table": "table", "tray": "tray", **dict.fromkeys(names, "cup")},
         "plan": {"actions": ["(pick cup1)"] * 2 * cups, "states": states},
         "backtracks": {"geometric": 0, "symbolic": 0},
@@ -102,6 +103,20 @@ def test_a_standard_sweep_has_no_setting_columns_but_one_set_or_varied(tmp_path)
     assert "symbolic_limit" not in read(limit_set, "table4")[0]
     # any other setting is shown where it differs between jobs
     assert [row["optimiser.params.restarts"] for row in read(varied, "table3")] == ["0", "1", "0"]
+
+
+def test_seeds_and_cups_are_in_numeric_order(tmp_path):
+    jobs = [(10, 1), (2, 1), (1, 10), (1, 2)]
+    for number, (seed, cups) in enumerate(jobs):
+        overrides = ["+robot=kuka", "+scene=tray_a", f"scene.cups={cups}", f"seed={seed}"]
+        make_job(tmp_path, number, overrides, scene="tray_a", cups=cups, seed=seed)
+    summarise(tmp_path)
+    assert [(r["cups"], r["seed"]) for r in read(tmp_path, "table3")] == [
+        ("1", "2"),
+        ("1", "10"),
+        ("2", "1"),
+        ("10", "1"),
+    ]
 
 
 def test_a_run_that_found_no_plan_has_no_speedup(tmp_path):
