@@ -206,6 +206,9 @@ class GeometryRequest:
     ``fixed`` holds the poses of every other object. ``avoid`` are earlier
     solutions for the same placement that later stages rejected: the new
     solution must differ from them (the paper's masks, Eqs. 7 and 8).
+    ``seed`` seeds the request's random choices: the driver derives it from the
+    run's seed, the symbolic and geometric attempt and the plan state, so that
+    no two requests of a run, or of runs with different seeds, share a stream.
     """
 
     scene: Scene

@@ -267,7 +267,7 @@ class Driver:
                 model=self.components.predicates,
                 optimiser=self.components.optimiser,
                 avoid=history,
-                seed=self.seed + 1000 * self._attempt[0] + 100 * self._attempt[1],
+                seed=(self.seed, *self._attempt),
                 deadline=deadline,
             ),
         )

@@ -15,6 +15,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from tampkit.components import GeometryOptimiser, GeometryRequest, PredicateModel, StageStatus
 from tampkit.loading import DomainSpec
 from tampkit.mapping import literals_for
@@ -71,6 +73,12 @@ def _current(all_placements: list[Placement], state_index: int) -> dict[str, Pla
     return current
 
 
+def request_seed(*entropy: int) -> int:
+    """A seed for one request, independent of the seed of any other ``entropy``
+    (numpy's ``SeedSequence``: sums such as ``seed + 100 * attempt`` collide)."""
+    return int(np.random.SeedSequence(entropy).generate_state(1)[0])
+
+
 def regress(
     plan: SymbolicPlan,
     *,
@@ -79,10 +87,12 @@ def regress(
     model: PredicateModel,
     optimiser: GeometryOptimiser,
     avoid: Mapping[Batch, tuple[GeometricState, ...]],
-    seed: int,
+    seed: tuple[int, ...],
     deadline: Deadline,
 ) -> RegressionResult:
-    """Generate poses for every placement of ``plan``; see the module docstring."""
+    """Generate poses for every placement of ``plan``; see the module docstring.
+    Each request's seed is derived from ``seed`` (the run's seed and the
+    attempt) and the state's index (:func:`request_seed`)."""
     all_placements = placements(plan, domain)
     poses: dict[Placement, Pose] = {}
     solutions: dict[Batch, GeometricState] = {}
@@ -107,7 +117,7 @@ def regress(
             fixed=GeometricState(fixed),
             literals=tuple(literals_for(model, scene, plan.states[index], place)),
             avoid=avoid.get(batch, ()),
-            seed=seed + index,
+            seed=request_seed(*seed, index),
             deadline=deadline,
         )
         result = optimiser.solve(request)

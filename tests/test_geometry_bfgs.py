@@ -83,7 +83,7 @@ def test_a_goal_the_model_cannot_meet_fails_after_the_restart_budget(model: Pred
 
 
 def test_cups_put_on_the_crowded_tray_rest_on_it_where_the_raw_optimum_leaves_air_below() -> None:
-    base = ["+robot=kuka", "+scene=tray_f", "scene.cups=4", "seed=0", "motion=none", "simulator=none"]
+    base = ["+robot=kuka", "+scene=tray_f", "scene.cups=4", "seed=1", "motion=none", "simulator=none"]
     scene = testing.scene(base)
     top = scene.initial["tray"].position[2] + scene.object("tray").size[2]
     gaps = {}

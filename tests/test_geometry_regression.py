@@ -99,7 +99,7 @@ def _regress(
         model=model,
         optimiser=optimiser or _optimiser(),
         avoid=avoid or {},
-        seed=seed,
+        seed=(seed,),
         deadline=Deadline.after(60),
     )
 
@@ -122,7 +122,7 @@ def test_two_cups_placed_jointly_stand_apart_on_the_tray(model: PredicateModel) 
         model=model,
         optimiser=recording,
         avoid={},
-        seed=0,
+        seed=(0,),
         deadline=Deadline.after(30),
     )
     assert result.status is StageStatus.OK and result.plan is not None

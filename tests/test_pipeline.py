@@ -253,3 +253,15 @@ def test_an_observer_hook_wrapper_is_a_load_error():
 
     with pytest.raises(PluginLoadError, match="'wrapping': tampkit_on_run_end is an observer hook"):
         testing.run(FAKE_OVERRIDES, plugins={"fake": fake_plugin, "wrapping": Wrapping()})
+
+
+def test_every_geometry_request_gets_its_own_seed_and_the_same_seed_gives_the_same_ones():
+    def seeds(*overrides):
+        CALLS["optimiser"].clear()
+        run("++motion.params.fail_first=1", *overrides)
+        return [request.seed for request in CALLS["optimiser"]]
+
+    first = seeds()
+    assert len(first) == 2 and len(set(first)) == 2  # the geometric backtrack draws anew
+    assert seeds() == first
+    assert not set(seeds("seed=1")) & set(first)

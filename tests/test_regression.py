@@ -99,7 +99,7 @@ def run(optimiser: Recorder, avoid=None):
         model=MODEL,
         optimiser=optimiser,
         avoid=avoid or {},
-        seed=3,
+        seed=(3,),
         deadline=Deadline.never(),
     )
 

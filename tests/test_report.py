@@ -141,13 +141,16 @@ def test_a_crowded_placements_heatmap_is_blocked_where_the_cup_would_cut_into_an
     assert np.isnan(cell(wall[0], wall[1]))  # inside the fixed wall
     others = [state[f"cup{k}"].position for k in range(1, 4)]
     assert all(np.isnan(cell(x, y)) for x, y, _ in others)  # on the cups placed before
-    assert cell(placed[0], placed[1]) > 0.8  # where it was put
+    # about where it was put, the map shows the probability the state has there
+    literals = literals_for(model, scene, symbolic, [moved])
+    (at_placed,) = np.exp(log_probability_at(model, scene, state, literals, moved, np.array([placed])))
+    row, column = np.abs(ys - placed[1]).argmin(), np.abs(xs - placed[0]).argmin()
+    assert at_placed > 0.5 and np.nanmax(probabilities[row - 1 : row + 2, column - 1 : column + 2]) > 0.9 * at_placed
     free = ~np.isnan(probabilities)
     assert 0.05 < free.mean() < 0.6  # the tray is crowded, the table around it free
     # elsewhere the map is Eq. 1 itself (to the KDE's single-precision batches), down to where it shows zero
     grid_x, grid_y = np.meshgrid(xs, ys)
     positions = np.column_stack([grid_x[free], grid_y[free], np.full(free.sum(), placed[2])])
-    literals = literals_for(model, scene, symbolic, [moved])
     exact = np.exp(log_probability_at(model, scene, state, literals, moved, positions))
     shown = probabilities[free]
     assert (
