@@ -10,7 +10,7 @@ from omegaconf import OmegaConf
 from tampkit_plugins.bfgs.optimiser import BfgsOptimiser, _Setup
 from tampkit_plugins.bfgs.params import BfgsParams
 from tampkit_plugins.kde import build
-from tampkit_plugins.kde.labelling import Body, above, touching
+from tampkit_plugins.kde.labelling import NEST_RISE, Body, above, touching
 from tampkit_plugins.paper.common import paper_scene, parse_literals
 
 from tampkit import resources, testing
@@ -123,3 +123,18 @@ def test_the_objectives_gradient_matches_finite_differences_with_a_mask_and_cont
         [(objective(point + step * e)[0] - objective(point - step * e)[0]) / (2 * step) for e in np.eye(len(point))]
     )
     np.testing.assert_allclose(gradient, numeric, rtol=2e-3, atol=2e-3 * np.abs(numeric).max())
+
+
+def test_a_nested_cup_is_lowered_onto_its_nest_and_the_lower_cup_onto_the_tray() -> None:
+    """Air under a nested cup, held a little higher in the hand, ended its touching in the
+    physics check (tray D's nesting plan took a geometric and a second symbolic backtrack)."""
+    base = ["+robot=kuka", "+scene=tray_d", "scene.cups=4", "motion=none", "simulator=none"]
+    scene = testing.scene(base)
+    top = scene.initial["tray"].position[2] + scene.object("tray").size[2]
+    result = testing.run(base, plugins={})
+    assert result.status is RunStatus.SOLVED and result.geometric_plan is not None
+    (stack,) = [a for a in result.symbolic_plan.actions if a.name == "stack"]
+    inner, outer = stack.args
+    final = result.geometric_plan.steps[-1].state
+    assert final[outer].position[2] - top == pytest.approx(0.0, abs=2e-4)
+    assert final[inner].position[2] - final[outer].position[2] == pytest.approx(NEST_RISE, abs=1e-9)

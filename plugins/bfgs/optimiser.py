@@ -22,6 +22,7 @@ from scipy.optimize import minimize
 from tampkit_plugins.bfgs.contact import ContactPairs, collisions, drop_onto_support, nesting_pairs
 from tampkit_plugins.bfgs.objective import Evaluation, LiteralGroup, Objective, constant_features
 from tampkit_plugins.bfgs.params import BfgsParams
+from tampkit_plugins.kde.labelling import NEST_RISE
 
 from tampkit.components import GeometryRequest, GeometryResult, PredicateModel, StageStatus
 from tampkit.features import SIZE_A, SIZES, TRANSLATION
@@ -333,23 +334,34 @@ class _Setup:
         return candidates
 
     def settled(self, candidate: _Candidate) -> _Candidate:
-        """``candidate`` with every placed object that nests in no cup and holds none lowered,
-        lowest first, onto what lies beneath it (by at most ``settle_limit``), if the state
-        still holds there; the learned ``touching`` accepts a few millimetres of air, through
-        which the object would drop when the robot lets go of it."""
+        """``candidate`` with every placed object that nests in no cup lowered, lowest first,
+        onto what lies beneath it, and then every placed cup nested in another onto its nest
+        (:data:`NEST_RISE` above the lower cup's bottom), each by at most ``settle_limit``, if
+        the state still holds there; the learned ``touching`` accepts a few millimetres of
+        air, through which the object would drop when the robot lets go of it (and which, the
+        cup held a little higher in the hand, can end the touching)."""
         limit = self.params.settle_limit
-        in_nests = {k for pair in self.nested for k in pair}
-        resting = [i for i in self.placed if i not in in_nests]
-        if limit <= 0 or not resting:
+        nesting = [(inner, outer) for inner, outer in self.nested if inner in self.placed]
+        holding_unmoved = {outer for inner, outer in self.nested if inner not in self.placed}
+        inners = {inner for inner, _ in self.nested}
+        resting = [i for i in self.placed if i not in inners and i not in holding_unmoved]
+        if limit <= 0 or not (resting or nesting):
             return candidate
         poses = self._scene_poses(candidate.variables)
         lowered = False
-        for i in sorted(resting, key=lambda k: poses[k].position[2]):
-            drop = drop_onto_support(self.objects, poses, i, limit)
+
+        def lower(i: int, drop: float) -> None:
+            nonlocal lowered
             if drop > 0:
                 x, y, z = poses[i].position
                 poses[i] = replace(poses[i], position=(x, y, z - drop))
                 lowered = True
+
+        for i in sorted(resting, key=lambda k: poses[k].position[2]):
+            lower(i, drop_onto_support(self.objects, poses, i, limit))
+        for inner, outer in sorted(nesting, key=lambda pair: poses[pair[1]].position[2]):
+            air = poses[inner].position[2] - (poses[outer].position[2] + NEST_RISE)
+            lower(inner, air if air <= limit else 0.0)
         if not lowered:
             return candidate
         settled = self.judge(self.objective.variables({i: np.array(poses[i].position) for i in self.placed}))
