@@ -365,7 +365,9 @@ class Failure:
     """Why a stage failed: ``reason`` is a short stable code (``no_path``,
     ``ik_unreachable``, ``no_geometry``, ...), ``message`` says it for a
     person, ``details`` carries JSON-serialisable facts (the step, the objects,
-    the atoms involved)."""
+    the atoms involved). Steps are numbered from 1 in every stage: ``step`` k
+    is the plan's k-th action (``GeometricPlan.steps[k - 1]``), which leads to
+    state k."""
 
     stage: Stage
     reason: str

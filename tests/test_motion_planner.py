@@ -113,7 +113,7 @@ def test_two_cups_very_close_on_the_saucer_make_the_second_placement_fail() -> N
     assert result.status is StageStatus.FAILED
     failure = result.failure
     assert failure.reason == "ik_unreachable"
-    assert failure.details["step"] == 4 and failure.details["object"] == "cup2"
+    assert failure.details["step"] == 5 and failure.details["object"] == "cup2"
     assert failure.details["blocked_by"] == ["cup1"]
     assert "gripper would hit cup1" in failure.message
     apart = planner.plan(MotionRequest(saucer_plan(scene, gap=0.06)))
@@ -134,7 +134,7 @@ def test_a_start_in_collision_is_reported() -> None:
     blocked = _with_obstacle(scene, "lamp", tool_at_home, (0.1, 0.1, 0.1))
     result = _planner(blocked, robot).plan(MotionRequest(tray_plan(blocked, cups=1)))
     assert result.failure.reason == "start_in_collision"
-    assert result.failure.details["step"] == 0
+    assert result.failure.details["step"] == 1
     assert any("lamp" in pair for pair in result.failure.details["collisions"])
 
 
@@ -143,7 +143,7 @@ def test_a_place_out_of_reach_is_ik_unreachable() -> None:
     plan = pick_and_place(scene, {"cup1": Pose((0.6, 0.0, 0.72))}, support="table")
     result = _planner(scene, robot).plan(MotionRequest(plan))
     assert result.failure.reason == "ik_unreachable"
-    assert result.failure.details == {**result.failure.details, "step": 1, "object": "cup1", "reached": False}
+    assert result.failure.details == {**result.failure.details, "step": 2, "object": "cup1", "reached": False}
 
 
 def _walled() -> tuple[Scene, Any, Any]:
@@ -157,7 +157,7 @@ def test_no_path_in_time_is_reported() -> None:
     scene, robot, plan = _walled()
     result = _planner(scene, robot, time_limit=1e-4).plan(MotionRequest(plan))
     assert result.failure.reason == "no_path"
-    assert result.failure.details["step"] == 1 and result.failure.details["object"] == "cup3"
+    assert result.failure.details["step"] == 2 and result.failure.details["object"] == "cup3"
 
 
 @pytest.mark.parametrize("name", ["RRTConnect", "PRM", "KPIECE1"])

@@ -149,7 +149,7 @@ class OmplMotionPlanner:
             if self._deadline.expired:
                 return MotionResult(
                     StageStatus.TIMEOUT,
-                    failure=_failure("timeout", f"the run's time ran out at step {index}", step=index),
+                    failure=_failure("timeout", f"the run's time ran out at step {index + 1}", step=index + 1),
                 )
             planned = self._step(plan, index, step, poses)
             if isinstance(planned, Failure):
@@ -166,9 +166,8 @@ class OmplMotionPlanner:
         if kind is PrimitiveKind.NONE:
             return step
         if not 0 <= step.primitive.object_arg < len(step.action.args):
-            return _failure(
-                "bad_step", f"step {index} ({step.action}) has no argument {step.primitive.object_arg}", step=index
-            )
+            message = f"step {index + 1} ({step.action}) has no argument {step.primitive.object_arg}"
+            return _failure("bad_step", message, step=index + 1)
         name = step.action.args[step.primitive.object_arg]
         if kind is PrimitiveKind.GRASP:
             grasped = self._grasp(plan, index, name, poses)
@@ -178,8 +177,8 @@ class OmplMotionPlanner:
             return replace(step, grasp=grasp, trajectory=trajectory)
         held = self._held
         if held is None or held.name != name:
-            message = f"step {index} ({step.action}) needs {name} in the hand, but the hand holds {held and held.name}"
-            return _failure("not_holding", message, step=index, object=name)
+            message = f"step {index + 1} ({step.action}) needs {name} in the hand, but it holds {held and held.name}"
+            return _failure("not_holding", message, step=index + 1, object=name)
         moved = (
             self._move(plan, index, held, poses)
             if kind is PrimitiveKind.MOVE
@@ -230,8 +229,8 @@ class OmplMotionPlanner:
     ) -> tuple[Grasp, Trajectory] | Failure:
         """The grasp of ``name`` at step ``index`` and the trajectory to it, or why there is none."""
         if self._held is not None:
-            message = f"step {index}: grasping {name} while holding {self._held.name}"
-            return _failure("hand_full", message, step=index, object=name)
+            message = f"step {index + 1}: grasping {name} while holding {self._held.name}"
+            return _failure("hand_full", message, step=index + 1, object=name)
         object_matrix = pose_matrix(poses[name])
         problems: list[Failure] = []
         for arm in self._arms_for(object_matrix[:3, 3]):
@@ -268,8 +267,8 @@ class OmplMotionPlanner:
                 problems.append(
                     _failure(
                         "ik_unreachable",
-                        f"step {index}: no collision-free grasp of {name} is within reach of arm {arm.name}",
-                        step=index,
+                        f"step {index + 1}: no collision-free grasp of {name} is within reach of arm {arm.name}",
+                        step=index + 1,
                         object=name,
                         arm=arm.name,
                         reached=reached,
@@ -309,8 +308,8 @@ class OmplMotionPlanner:
             problems.append(
                 _failure(
                     "ik_unreachable",
-                    f"step {index}: no straight approach to {name} ({grasp.describe()})",
-                    step=index,
+                    f"step {index + 1}: no straight approach to {name} ({grasp.describe()})",
+                    step=index + 1,
                     object=name,
                     arm=arm.name,
                     grasp=grasp.describe(),
@@ -382,8 +381,8 @@ class OmplMotionPlanner:
         problems.append(
             _failure(
                 "no_path",
-                f"step {index}: {params.planner} found no path for {name} in {params.time_limit:g} s",
-                step=index,
+                f"step {index + 1}: {params.planner} found no path for {name} in {params.time_limit:g} s",
+                step=index + 1,
                 object=name,
                 arm=arm.name,
                 planner_status=result.status,
@@ -491,9 +490,9 @@ class OmplMotionPlanner:
         detail = f"; the gripper would hit {', '.join(sorted(blocked))}" if blocked else ""
         return _failure(
             "ik_unreachable",
-            f"step {index}: {held.name} cannot be placed with the grasp {held.grasp.describe()}"
+            f"step {index + 1}: {held.name} cannot be placed with the grasp {held.grasp.describe()}"
             + (detail or ("" if reached.any() else ": out of reach")),
-            step=index,
+            step=index + 1,
             object=held.name,
             arm=arm.name,
             grasp=held.grasp.describe(),
@@ -547,8 +546,8 @@ class OmplMotionPlanner:
         checks = self._checkers(checker, held.name, plan_pose(plan, index, held.name))
         lift = self._straight(held.arm, checks, start, np.array([0.0, 0.0, self.params.lift_distance]), strict)
         if lift is None:
-            message = f"step {index}: {held.name} cannot be lifted straight up"
-            return _failure("no_path", message, step=index, object=held.name, arm=held.arm.name)
+            message = f"step {index + 1}: {held.name} cannot be lifted straight up"
+            return _failure("no_path", message, step=index + 1, object=held.name, arm=held.arm.name)
         return lift[0]
 
     def _containers(self, name: str, poses: dict[str, Pose]) -> list[str]:
@@ -631,8 +630,8 @@ class OmplMotionPlanner:
             back = -arm.open.tool(start)[0, :3, 2] * params.approach_distance
             retreat = self._straight(arm, checks, start, back)
             if retreat is None:
-                message = f"step {index}: the hand cannot retreat from {held.name}"
-                return _failure("no_path", message, step=index, object=held.name, arm=arm.name)
+                message = f"step {index + 1}: the hand cannot retreat from {held.name}"
+                return _failure("no_path", message, step=index + 1, object=held.name, arm=arm.name)
             path = retreat[0]
         opened, closed = arm.spec.gripper_open, arm.spec.gripper_closed
         free, near = self._speeds(arm)
@@ -715,8 +714,8 @@ class OmplMotionPlanner:
         what = ", ".join(f"{a}-{b}" for a, b in pairs) if pairs else "joint limits"
         return _failure(
             "start_in_collision",
-            f"step {index}: the arm starts in collision ({what})",
-            step=index,
+            f"step {index + 1}: the arm starts in collision ({what})",
+            step=index + 1,
             object=name,
             collisions=[list(p) for p in pairs],
             within_limits=within,
