@@ -25,7 +25,7 @@ from tampkit_plugins.ompl.arm import Arm, IkOutcome
 from tampkit_plugins.ompl.collision import CollisionChecker, HeldObject, Obstacle, object_solid, scene_obstacles
 from tampkit_plugins.ompl.grasps import GraspCandidate, side_grasps, top_grasps
 from tampkit_plugins.ompl.params import OmplParams, check_params
-from tampkit_plugins.ompl.planning import JointSpacePlanner, check_planner_name
+from tampkit_plugins.ompl.planning import JointSpacePlanner
 from tampkit_plugins.ompl.robot_model import FloatArray, check_robot_spec, load_robot_model
 from tampkit_plugins.ompl.transforms import matrix_pose, pose_matrix
 
@@ -92,7 +92,6 @@ class OmplMotionPlanner:
     def __init__(self, context: ComponentContext) -> None:
         self.params = OmplParams(**context.params)
         check_params(self.params)
-        check_planner_name(self.params.planner)
         if context.robot is None:
             raise InputError("motion=ompl needs a robot: add +robot=kuka or +robot=justin")
         self.scene = context.scene
@@ -111,14 +110,7 @@ class OmplMotionPlanner:
         self._check_base()
         _seed_ompl(context.seed)
         self.rng = np.random.default_rng(context.seed)
-        self.paths = JointSpacePlanner(
-            self.arms[0].open.lower,
-            self.arms[0].open.upper,
-            self.params.planner,
-            self.params.planner_range,
-            self.rng,
-            self.params.shortcuts,
-        )
+        self.paths = JointSpacePlanner(self.params.planner, self.params.planner_range, self.rng, self.params.shortcuts)
 
     def _check_base(self) -> None:
         obstacles = scene_obstacles(

@@ -61,19 +61,11 @@ def _values(state: object, dof: int) -> FloatArray:
 
 
 class JointSpacePlanner:
-    """Plans between two configurations of one arm within its joint limits."""
+    """Plans between two configurations of an arm within its joint limits (those of
+    the collision checker's kinematics: one planner serves every arm)."""
 
-    def __init__(
-        self,
-        lower: FloatArray,
-        upper: FloatArray,
-        planner: str,
-        planner_range: float,
-        rng: np.random.Generator,
-        shortcuts: int,
-    ) -> None:
+    def __init__(self, planner: str, planner_range: float, rng: np.random.Generator, shortcuts: int) -> None:
         check_planner_name(planner)
-        self.lower, self.upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
         self.planner = planner
         self.planner_range = planner_range
         self.rng = rng
@@ -135,9 +127,10 @@ class JointSpacePlanner:
         dof = len(start)
         space = ob.RealVectorStateSpace(dof)
         bounds = ob.RealVectorBounds(dof)
+        lower, upper = checker.kinematics.lower, checker.kinematics.upper
         for i in range(dof):
-            bounds.setLow(i, float(self.lower[i]))
-            bounds.setHigh(i, float(self.upper[i]))
+            bounds.setLow(i, float(lower[i]))
+            bounds.setHigh(i, float(upper[i]))
         space.setBounds(bounds)
         setup = og.SimpleSetup(space)
         setup.setStateValidityChecker(lambda state: bool(checker.valid(_values(state, dof))[0]))
