@@ -507,7 +507,8 @@ def test_a_domain_file_rewritten_under_its_old_modification_time_is_parsed_again
     cache = DomainCache()
     first = cache.domain(path)
     before = path.stat()
-    path.write_text(path.read_text().replace("(:action move", "(:action shift"))  # as cp -p or tar restore it
+    # the same size, the old modification time: as cp -p or tar restore an edited copy
+    path.write_text(path.read_text().replace("(:action move", "(:action mov_"))
     os.utime(path, ns=(before.st_atime_ns, before.st_mtime_ns))
     assert cache.domain(path) is not first and cache.domain(path) is cache.domain(path)
 

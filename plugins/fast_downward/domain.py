@@ -187,18 +187,17 @@ def _written(model: Problem) -> DomainText:
 
 
 class DomainCache:
-    """Parsed PDDL domains by file, re-read when the file changes (its
-    modification time in nanoseconds or its size)."""
+    """Parsed PDDL domains by file, re-read when the file's content changes
+    (a copy that keeps the modification time, as ``cp -p`` makes, included)."""
 
     def __init__(self) -> None:
-        self._domains: dict[Path, tuple[tuple[int, int], Domain]] = {}
+        self._domains: dict[Path, tuple[bytes, Domain]] = {}
 
     def domain(self, path: Path) -> Domain:
         """The domain of ``path``; :class:`InputError` with the file and line
         when it cannot be read, parsed or used."""
         try:
-            status = path.stat()
-            stamp = (status.st_mtime_ns, status.st_size)
+            stamp = path.read_bytes()  # a few kilobytes: reading is cheaper than parsing by far
         except OSError as error:
             raise InputError(f"domain file {path}: {error.strerror}") from None
         cached = self._domains.get(path)

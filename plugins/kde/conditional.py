@@ -114,11 +114,12 @@ class _Segments:
 @dataclass(frozen=True)
 class ExampleGroups:
     """One class's training examples (in the space the kernel sees) grouped by their constant
-    columns, an object-size pair each: the groups' constant values, each example's group, its
-    varying values, and per group those values and their bounding box."""
+    columns (the object sizes and rotations, everything but the varying columns): the groups'
+    constant values, each example's group, its varying values, and per group those values and
+    their bounding box."""
 
     fixed: IntArray
-    sizes: FloatArray
+    constants: FloatArray
     label: IntArray
     values: FloatArray
     grouped: tuple[FloatArray, ...]
@@ -179,7 +180,7 @@ class ConditionalEvaluator:
             near.append([])
             left.append([])
             for groups in classes:
-                constant = -((groups.sizes - key) ** 2).sum(axis=1) * self._scale
+                constant = -((groups.constants - key) ** 2).sum(axis=1) * self._scale
                 # Sizes unlike any example's (no group within CUTOFF of an exact match) keep every point.
                 keep = constant >= (constant.max() - CUTOFF if constant.max() > -CUTOFF else -np.inf)
                 kept = np.flatnonzero(keep[groups.label])

@@ -107,7 +107,7 @@ def _in_footprint(rng: np.random.Generator, scene: _Scene, name: str, inset: flo
 
 
 def _beside(rng: np.random.Generator, scene: _Scene, name: str, distance: float) -> tuple[float, float]:
-    """A random point ``distance`` outside the edge of an object's (rectangular) footprint."""
+    """A random point ``distance`` outside the edge of an object's footprint (its circle for a round object)."""
     obj = _find(scene, name)
     x, y, _ = scene.poses[name].position
     hx, hy = obj.size[0] / 2 + distance, obj.size[1] / 2 + distance
