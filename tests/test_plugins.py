@@ -18,6 +18,7 @@ BUILT_IN = {ep.name for ep in entry_points(group="tampkit")}
 
 
 def test_built_in_plugins_load_through_entry_points_like_any_other():
+    assert {"fast_downward", "symk", "kde", "bfgs", "ompl", "sapien", "progress", "report"} <= BUILT_IN
     host = PluginHost.load()
     loaded = {p.name: p for p in host.plugins()}
     assert set(loaded) >= BUILT_IN
@@ -42,8 +43,6 @@ def test_a_plugin_variable_naming_no_installed_plugin_is_a_load_error_with_the_i
 
 
 def test_disable_variable_blocks_plugins(monkeypatch):
-    if not BUILT_IN:
-        pytest.skip("no built-in plugin installed yet")
     blocked = sorted(BUILT_IN)[0]
     monkeypatch.setenv("TAMPKIT_DISABLE_PLUGINS", blocked)
     assert blocked not in {p.name for p in PluginHost.load().plugins()}
