@@ -42,9 +42,7 @@ class Canvas:
         self.scene = scene
         self.figure = Figure(figsize=(11, 4.2), dpi=DPI)
         self._agg = FigureCanvasAgg(self.figure)
-        ratios = [1.25, 1, 0.05] if heatmaps else [1.25, 1]
-        axes = self.figure.subplots(1, len(ratios), gridspec_kw={"width_ratios": ratios})
-        self.top, self.side = axes[0], axes[1]
+        self.top, self.side = self.figure.subplots(1, 2, gridspec_kw={"width_ratios": [1.25, 1]})
         self._shades = colours(scene.objects)
         surfaces = [o for o in scene.objects if o.type != "table"] or list(scene.objects)
         xs = [s[o.name].position[0] for s in bounds for o in surfaces]
@@ -60,8 +58,9 @@ class Canvas:
         self._colour_bar = None
         if heatmaps:
             mappable = ScalarMappable(Normalize(0.0, 1.0), "viridis")
-            self._colour_bar = self.figure.colorbar(mappable, cax=axes[2])
-        self.figure.subplots_adjust(left=0.06, right=0.94 if heatmaps else 0.98, bottom=0.12, top=0.86, wspace=0.25)
+            # beside the top view, which the heatmap is drawn in
+            self._colour_bar = self.figure.colorbar(mappable, cax=self.top.inset_axes((1.03, 0.0, 0.04, 1.0)))
+        self.figure.subplots_adjust(left=0.06, right=0.98, bottom=0.12, top=0.86, wspace=0.45 if heatmaps else 0.25)
         self._background: object | None = None
         self._overlays: list[Artist] = []
 
