@@ -48,7 +48,7 @@ class LogDensities:
     grad_neg: FloatArray | None = None
 
 
-def _log_sum_exp(exponents: npt.NDArray[np.floating[Any]], *, normalise: bool) -> FloatArray:
+def log_sum_exp(exponents: npt.NDArray[np.floating[Any]], *, normalise: bool) -> FloatArray:
     """Row-wise log-sum-exp shifted by each row's largest term, in place.
 
     With ``normalise`` the array is left holding the row-normalised weights
@@ -117,7 +117,7 @@ class KdeClassifier:
             def chunk(start: int) -> None:
                 for log_sum, examples in zip(logs, (self._pos, self._neg), strict=True):
                     block = augmented32[start : start + CHUNK_ROWS] @ examples.matrix32
-                    log_sum[start : start + CHUNK_ROWS] = _log_sum_exp(block, normalise=False)
+                    log_sum[start : start + CHUNK_ROWS] = log_sum_exp(block, normalise=False)
 
             starts = range(0, len(queries), CHUNK_ROWS)
             if len(starts) > 1:
@@ -135,8 +135,8 @@ class KdeClassifier:
             stop = start + CHUNK_ROWS
             block = augmented[start:stop] @ self._matrix
             weights_pos, weights_neg = block[:, :n_pos], block[:, n_pos:]
-            log_pos[start:stop] = _log_sum_exp(weights_pos, normalise=True)
-            log_neg[start:stop] = _log_sum_exp(weights_neg, normalise=True)
+            log_pos[start:stop] = log_sum_exp(weights_pos, normalise=True)
+            log_neg[start:stop] = log_sum_exp(weights_neg, normalise=True)
             grad_pos[start:stop] = factor * (queries[start:stop] - weights_pos @ self._pos.points)
             grad_neg[start:stop] = factor * (queries[start:stop] - weights_neg @ self._neg.points)
         # The means of Eqs. 5-6 divide by the class sizes.

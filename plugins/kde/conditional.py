@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from tampkit_plugins.kde.classifier import FLOOR, LogDensities, evaluation_from_densities
+from tampkit_plugins.kde.classifier import FLOOR, LogDensities, evaluation_from_densities, log_sum_exp
 
 from tampkit.components import PredicateEvaluation
 
@@ -216,10 +216,7 @@ class ConditionalEvaluator:
             exponent = np.repeat(offset[None], len(queries), axis=0)
             for d, column in enumerate(targets.T.astype(np.float32)):
                 exponent += queries[:, d, None] * column
-            shift = exponent.max(axis=1)
-            exponent -= shift[:, None]
-            np.maximum(exponent, FLOOR, out=exponent)
-            logs.append(shift + np.log(np.exp(exponent, out=exponent).sum(axis=1, dtype=np.float64)))
+            logs.append(log_sum_exp(exponent, normalise=False))
         densities = LogDensities(logs[0] - self._log_counts[0], logs[1] - self._log_counts[1])
         return evaluation_from_densities(densities).log_p
 

@@ -32,10 +32,10 @@ class Confusion:
 
 
 def _class_log_sums(exponents: FloatArray) -> FloatArray:
-    shift = exponents.max(axis=1)
-    shift = np.where(np.isfinite(shift), shift, 0.0)
-    with np.errstate(divide="ignore"):
-        return shift + np.log(np.exp(exponents - shift[:, None]).sum(axis=1))
+    from scipy.special import logsumexp
+
+    sums: FloatArray = logsumexp(exponents, axis=1)
+    return sums
 
 
 def loo_probabilities(dataset: LabelledDataset, bandwidth: float) -> FloatArray:
