@@ -24,7 +24,7 @@ from tampkit_plugins.ompl.collision import (
 from tampkit_plugins.ompl.grasps import top_grasps
 from tampkit_plugins.ompl.kinematics import ArmKinematics
 from tampkit_plugins.ompl.params import OmplParams
-from tampkit_plugins.ompl.planning import densify, duration, shortcut
+from tampkit_plugins.ompl.planning import PathSource, densify, duration, shortcut
 from tampkit_plugins.ompl.transforms import pose_matrix
 
 from tampkit import testing
@@ -158,6 +158,7 @@ def test_no_path_in_time_is_reported() -> None:
     result = _planner(scene, robot, time_limit=1e-4).plan(MotionRequest(plan))
     assert result.failure.reason == "no_path"
     assert result.failure.details["step"] == 2 and result.failure.details["object"] == "cup3"
+    assert result.failure.details["planner_status"] in {"Timeout", "Approximate solution"}
 
 
 @pytest.mark.parametrize("name", ["RRTConnect", "PRM", "KPIECE1"])
@@ -377,12 +378,15 @@ def test_a_via_path_making_a_long_detour_gives_way_to_a_quicker_planned_path() -
             checker, start, goal, time_limit=1.0, simplify_time=1.0, resolution=0.02, vias=vias, detour=detour
         )
 
-    planned = paths(tuple, np.inf).path
+    planned = paths(tuple, np.inf)
+    assert planned.source is PathSource.PLANNED and planned.planner_status == "Exact solution"
+    planned = planned.path
     there, back = list(planned[1:-1]), list(planned[-2:0:-1])
     detour = [[*there, goal, *back, start] * 3 + there]  # three times there and back: far over 2x
-    assert paths(lambda: detour, np.inf).path.tolist() == np.array([start, *detour[0], goal]).tolist()
+    via = paths(lambda: detour, np.inf)
+    assert via.source is PathSource.VIA and via.path.tolist() == np.array([start, *detour[0], goal]).tolist()
     quicker = paths(lambda: detour, 2.0)
-    assert quicker.status != "via"
+    assert quicker.source is PathSource.PLANNED
     assert duration(quicker.path, 1.0) < duration(np.array([start, *detour[0], goal]), 1.0)
     assert checker.valid(densify(quicker.path, 0.02)).all()
 

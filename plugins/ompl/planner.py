@@ -377,7 +377,7 @@ class OmplMotionPlanner:
                 step=index + 1,
                 object=name,
                 arm=arm.name,
-                planner_status=result.status,
+                planner_status=result.planner_status,
             )
         )
         return None

@@ -12,10 +12,11 @@ passes cost many times the solve and depend on the machine's speed.
 
 from __future__ import annotations
 
+import enum
 import itertools
 import time
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from tampkit_plugins.ompl.collision import CollisionChecker, interpolate
@@ -47,13 +48,28 @@ def check_planner_name(name: str) -> None:
         raise InputError(f"motion.params.planner={name!r}: choose one of {', '.join(GEOMETRIC_PLANNERS)}")
 
 
+class PathSource(enum.Enum):
+    """Where a :class:`PathResult`'s path came from."""
+
+    DIRECT = "direct"
+    """The free straight segment from start to goal."""
+    VIA = "via"
+    """Straight segments through via points the caller suggested."""
+    PLANNED = "planned"
+    """OMPL's exact solution, shortened."""
+    NOT_FOUND = "not_found"
+    """No path: OMPL found no exact solution in its time (``planner_status`` says why)."""
+
+
 @dataclass(frozen=True)
 class PathResult:
-    """A collision-free joint-space path (K, n), or ``None`` with OMPL's status."""
+    """A collision-free joint-space path (K, n), or ``None``, with where it came from
+    and, where OMPL planned, OMPL's own status (for example "Timeout")."""
 
     path: FloatArray | None
-    status: str
+    source: PathSource
     seconds: float
+    planner_status: str = ""
 
 
 def _values(state: object, dof: int) -> FloatArray:
@@ -93,7 +109,7 @@ class JointSpacePlanner:
         quickest free via path is returned."""
         started = time.perf_counter()
         if checker.motion_valid(start, goal, resolution):
-            return PathResult(np.array([start, goal]), "direct", time.perf_counter() - started)
+            return PathResult(np.array([start, goal]), PathSource.DIRECT, time.perf_counter() - started)
         longest = detour * duration(np.array([start, goal]), speed)
         best_via: FloatArray | None = None
         best_via_time = np.inf
@@ -102,13 +118,13 @@ class JointSpacePlanner:
             if all(checker.motion_valid(a, b, resolution) for a, b in itertools.pairwise(path)):
                 taken = duration(path, speed)
                 if taken <= longest:
-                    return PathResult(path, "via", time.perf_counter() - started)
+                    return PathResult(path, PathSource.VIA, time.perf_counter() - started)
                 if taken < best_via_time:
                     best_via, best_via_time = path, taken
         planned = self._planned(checker, start, goal, time_limit, simplify_time, resolution)
         if best_via is not None and (planned.path is None or best_via_time <= duration(planned.path, speed)):
-            return PathResult(best_via, "via", time.perf_counter() - started)
-        return PathResult(planned.path, planned.status, time.perf_counter() - started)
+            return PathResult(best_via, PathSource.VIA, time.perf_counter() - started)
+        return replace(planned, seconds=time.perf_counter() - started)
 
     def _planned(
         self,
@@ -154,14 +170,14 @@ class JointSpacePlanner:
         setup.setPlanner(planner)
         status = setup.solve(time_limit)
         if not setup.haveExactSolutionPath():
-            return PathResult(None, status.asString(), time.perf_counter() - started)
+            return PathResult(None, PathSource.NOT_FOUND, time.perf_counter() - started, status.asString())
         solution = setup.getSolutionPath()
         path = np.array([_values(solution.getState(i), dof) for i in range(solution.getStateCount())])
         path[0], path[-1] = start, goal
         del validator
         if simplify_time > 0:
             path = shortcut(checker, path, resolution, self.rng, self.shortcuts, time.perf_counter() + simplify_time)
-        return PathResult(path, status.asString(), time.perf_counter() - started)
+        return PathResult(path, PathSource.PLANNED, time.perf_counter() - started, status.asString())
 
 
 def duration(path: FloatArray, speed: FloatArray | float) -> float:
