@@ -28,9 +28,9 @@ def fresh_worker():
 
 def _stop_worker() -> None:
     """Stop this process's report worker, as the interpreter's exit does."""
-    if client._current is not None:
-        client._current._finalizer()
-        assert client._current.process.returncode is not None  # ended and reaped
+    if client.worker.current is not None:
+        client.worker.current.stop()
+        assert client.worker.current.process.returncode is not None  # ended and reaped
 
 
 def test_the_worker_draws_the_same_pictures_as_this_process(tmp_path, fresh_worker):
@@ -49,7 +49,7 @@ def test_one_worker_serves_every_run_of_a_process(tmp_path, fresh_worker):
     pids = []
     for run in ("a", "b"):
         testing.run(FAKE_OVERRIDES, plugins={"fake": fake_plugin}, output_dir=tmp_path / run)
-        pids.append(client._current.process.pid)
+        pids.append(client.worker.current.process.pid)
         assert (tmp_path / run / "plan.html").exists() and (tmp_path / run / "pictures" / "final.png").exists()
     assert pids[0] == pids[1]
 
@@ -68,8 +68,8 @@ class WorkerKiller:
 
     @hookimpl
     def tampkit_on_stage_end(self, report: StageReport) -> None:
-        if client._current is not None and client._current.process.poll() is None:
-            client._current.process.kill()
+        if client.worker.current is not None and client.worker.current.process.poll() is None:
+            client.worker.current.process.kill()
 
 
 def test_a_lost_worker_is_one_warning_and_the_next_run_has_a_new_one(tmp_path, capsys, fresh_worker):
@@ -77,7 +77,7 @@ def test_a_lost_worker_is_one_warning_and_the_next_run_has_a_new_one(tmp_path, c
     result = testing.run(FAKE_OVERRIDES, plugins=plugins, output_dir=tmp_path / "killed")
     assert result.status is RunStatus.SOLVED and (tmp_path / "killed" / "result.json").exists()
     assert capsys.readouterr().err == "tampkit: warning: the report worker ended (killed by SIGKILL)\n"
-    assert client._current.process.returncode is not None  # reaped
+    assert client.worker.current.process.returncode is not None  # reaped
     testing.run(FAKE_OVERRIDES, plugins={"fake": fake_plugin}, output_dir=tmp_path / "next")
     assert (tmp_path / "next" / "plan.html").exists() and capsys.readouterr().err == ""
 
@@ -103,10 +103,10 @@ def test_a_failed_run_draws_nothing_and_leaves_the_worker_idle(tmp_path, fresh_w
     result = testing.run(overrides, plugins={"fake": fake_plugin}, output_dir=tmp_path)
     assert result.geometric_plan is None
     assert not (tmp_path / "pictures").exists() and not (tmp_path / "plan.html").exists()
-    assert client._current.alive  # for the next run of the process
+    assert client.worker.current.alive  # for the next run of the process
 
 
 def test_the_worker_runs_at_a_lower_priority_than_the_run(tmp_path, fresh_worker):
     testing.run(FAKE_OVERRIDES, plugins={"fake": fake_plugin}, output_dir=tmp_path)
     ours = os.getpriority(os.PRIO_PROCESS, 0)
-    assert os.getpriority(os.PRIO_PROCESS, client._current.process.pid) == min(ours + client.WORKER_NICENESS, 19)
+    assert os.getpriority(os.PRIO_PROCESS, client.worker.current.process.pid) == min(ours + client.WORKER_NICENESS, 19)

@@ -30,11 +30,10 @@ reason ``planner_error``, and the next call starts a new worker.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import os
 import shutil
-import signal
-import subprocess
 import tempfile
 import threading
 import time
@@ -57,7 +56,7 @@ from tampkit_plugins.fast_downward.protocol import (
 from tampkit_plugins.fast_downward.results import planner_failure
 
 from tampkit import resources
-from tampkit.child_processes import kill_group, start_module, stop_process
+from tampkit.child_processes import HelperProcess, PerProcess, kill_group
 from tampkit.components import ComponentContext, StageStatus, SymbolicPlanRequest, SymbolicPlanResult, SymbolicProblem
 from tampkit.errors import InputError
 from tampkit.model import SymbolicState
@@ -80,36 +79,30 @@ class WorkerLost(Exception):
         self.log = log
 
 
-class Worker:
-    """A planner worker process, started when this is made and stopped when
-    this is collected or the interpreter exits. One request at a time:
-    callers hold :attr:`lock` from sending to reading the reply."""
+class Worker(HelperProcess):
+    """A planner worker process, started when this is made and stopped, its
+    workspace removed, when this is collected or the interpreter exits. One
+    request at a time: callers hold :attr:`lock` from sending to reading the reply."""
 
     def __init__(self) -> None:
-        self._stderr = tempfile.TemporaryFile()  # noqa: SIM115  (open as long as the worker lives)
         workspace = tempfile.mkdtemp(prefix="tampkit-fd-")
-        self.process = start_module(
+        super().__init__(
             WORKER_MODULE,
-            self._stderr,
+            grace=2.0,
+            # killed, the worker cannot remove its workspace itself
+            cleanup=functools.partial(shutil.rmtree, workspace, ignore_errors=True),
             cwd=tempfile.gettempdir(),
             own_group=True,
             environment={WORKSPACE_VARIABLE: workspace},
         )
         assert self.process.stdin is not None and self.process.stdout is not None
         os.set_blocking(self.process.stdin.fileno(), False)
-        self.owner = os.getpid()
         self.lock = threading.Lock()
         self._reader = FrameReader(self.process.stdout.fileno())
         self._started = time.monotonic()
         self._answered = False
         self._seq = itertools.count()
         self._replies: dict[int, Reply] = {}
-        self._finalizer = weakref.finalize(self, _stop_worker, self.process, self.owner, workspace)
-
-    @property
-    def alive(self) -> bool:
-        """Whether the process runs (and belongs to this process, not to a fork of it)."""
-        return self._finalizer.alive and self.owner == os.getpid() and self.process.poll() is None
 
     def _startup_left(self) -> float:
         return 0.0 if self._answered else max(0.0, STARTUP_SECONDS - (time.monotonic() - self._started))
@@ -151,41 +144,21 @@ class Worker:
         """Kill the process (it ``hung``, or it ended) and whatever it started
         (its fork servers and their planner runs); the error saying what happened."""
         kill_group(self.process, grace=0.0 if hung else 1.0)
-        self._finalizer()
-        code = self.process.returncode
+        self.stop()
         if hung:
             what += " and was stopped"
-        elif code is not None and code < 0:
-            what += f" (killed by {signal.Signals(-code).name})"
-        elif code:
-            what += f" (exit status {code})"
-        self._stderr.seek(0, os.SEEK_END)
-        self._stderr.seek(max(0, self._stderr.tell() - LOG_CHARACTERS))
-        log = self._stderr.read().decode(errors="replace")
-        return WorkerLost(f"{what}; the next call starts a new one", log)
+        elif self.process.returncode:
+            what += f" ({self.how_it_ended()})"
+        return WorkerLost(f"{what}; the next call starts a new one", self.stderr_tail(LOG_CHARACTERS))
 
 
-def _stop_worker(process: subprocess.Popen[bytes], owner: int, workspace: str) -> None:
-    """Stop the worker (unless this is a fork of its ``owner``) and remove its
-    workspace, which it cannot do itself when it was killed."""
-    if owner == os.getpid():
-        stop_process(process, grace=2.0)
-        shutil.rmtree(workspace, ignore_errors=True)
-
-
-_current: Worker | None = None
 _closed: list[int] = []
 """Sessions whose clients were collected; closed with the next message (a
 finalizer must not write to the pipe, where another message may be half written)."""
 _sessions = itertools.count(1)
 
-
-def worker() -> Worker:
-    """This process's planner worker, started if it has none or it has ended."""
-    global _current
-    if _current is None or not _current.alive:
-        _current = Worker()
-    return _current
+worker = PerProcess(Worker)
+"""This process's planner worker (``worker()``), started if it has none or it has ended."""
 
 
 class PlannerClient:

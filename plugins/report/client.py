@@ -11,16 +11,13 @@ from __future__ import annotations
 import json
 import os
 import pickle
-import signal
-import tempfile
 import threading
 import time
-import weakref
 from contextlib import suppress
 
 from tampkit_plugins.report.job import PicturesJob
 
-from tampkit.child_processes import start_module, stop_own_process
+from tampkit.child_processes import HelperProcess, PerProcess
 
 WORKER_MODULE = "tampkit_plugins.report.worker"
 WORKER_NICENESS = 10
@@ -29,26 +26,19 @@ shares the other core with the planner's worker during set-up, and the pictures
 are needed only at the run's end, when this process waits for them."""
 DRAW_SECONDS = 120.0
 """How long the worker may take to finish importing and draw one run's pictures."""
+LOG_CHARACTERS = 2000
 
 
-class DrawingWorker:
+class DrawingWorker(HelperProcess):
     """A report worker process that has started importing what the pictures
     are drawn with; it is stopped when this is collected or the interpreter exits."""
 
     def __init__(self) -> None:
-        self._stderr = tempfile.TemporaryFile()  # noqa: SIM115  (open as long as the worker lives)
-        self.process = start_module(WORKER_MODULE, self._stderr)
+        super().__init__(WORKER_MODULE, grace=0.0)
         with suppress(OSError):  # a system that refuses it draws at the same priority
             os.setpriority(os.PRIO_PROCESS, self.process.pid, os.getpriority(os.PRIO_PROCESS, 0) + WORKER_NICENESS)
-        self.owner = os.getpid()
         self._sent = 0.0
         self._watchdog: threading.Timer | None = None
-        self._finalizer = weakref.finalize(self, stop_own_process, self.process, self.owner, 0.0)
-
-    @property
-    def alive(self) -> bool:
-        """Whether the process runs (and belongs to this process, not to a fork of it)."""
-        return self._finalizer.alive and self.owner == os.getpid() and self.process.poll() is None
 
     def send(self, job: PicturesJob) -> None:
         """Have the worker start drawing ``job``; it must have finished
@@ -73,28 +63,14 @@ class DrawingWorker:
         if answer:
             failures: list[str] = json.loads(answer)
             return failures
-        self._finalizer.detach()
-        stop_own_process(self.process, self.owner, grace=1.0)
+        self.stop(grace=1.0)
         if time.monotonic() - self._sent >= DRAW_SECONDS:
             return [f"the report worker drew nothing within {DRAW_SECONDS:.0f} s and was stopped"]
-        return [f"the report worker ended ({self._exit()})"]
-
-    def _exit(self) -> str:
-        """How the worker ended, with the last line it wrote to standard error."""
-        code = self.process.returncode
-        how = f"killed by {signal.Signals(-code).name}" if code < 0 else f"exit status {code}"
-        self._stderr.seek(0)
-        lines = self._stderr.read().decode(errors="replace").strip().splitlines()
-        return f"{how}: {lines[-1]}" if lines else how
+        how = self.how_it_ended()
+        lines = self.stderr_tail(LOG_CHARACTERS).strip().splitlines()
+        return [f"the report worker ended ({how}: {lines[-1]})" if lines else f"the report worker ended ({how})"]
 
 
-_current: DrawingWorker | None = None
-
-
-def worker() -> DrawingWorker:
-    """This process's report worker, started if it has none or it has ended;
-    raises :class:`OSError` if it cannot start."""
-    global _current
-    if _current is None or not _current.alive:
-        _current = DrawingWorker()
-    return _current
+worker = PerProcess(DrawingWorker)
+"""This process's report worker (``worker()``), started if it has none or it
+has ended; starting one raises :class:`OSError` if it cannot start."""
