@@ -10,7 +10,8 @@ seconds), translates the request's domain and problem files to
 ``output.sas`` in-process, and replaces itself with the search binary, which
 writes ``sas_plan`` (SymK: ``sas_plan.1``, ``sas_plan.2``, ...); the output of
 both goes to ``log.txt``. The server waits for the child at most the
-wall-clock time bound (then kills it) and answers with the child's exit
+time bound in wall-clock time (then kills it: the CPU bound, whole seconds,
+is a backstop) and answers with the child's exit
 ``code`` (negative: the signal that ended it), ``killed_for_time`` and the CPU
 seconds it used, ``cpu_s``. The exit codes are Fast Downward's (20/22 out of
 memory, 21/23 out of time, 10-12 unsolvable, 31 bad input).
@@ -40,8 +41,6 @@ TRANSLATE_OUT_OF_MEMORY = 20
 TRANSLATE_OUT_OF_TIME = 21
 SEARCH_OUT_OF_MEMORY = 22
 SEARCH_CRITICAL_ERROR = 32
-GRACE_SECONDS = 0.25
-"""How long past the time bound a child may run before it is killed."""
 
 
 def _out_of_time(signum: int, frame: Any) -> None:
@@ -142,7 +141,7 @@ def serve(bin_dir: str, translator: str) -> None:
         pid = os.fork()
         if pid == 0:
             _child(request, downward, translator)
-        reply = _wait(pid, float(request["time_s"]) + GRACE_SECONDS)
+        reply = _wait(pid, float(request["time_s"]))
         replies.write(json.dumps(reply) + "\n")
         replies.flush()
 
