@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import partial
 from pathlib import Path
 from typing import Any, Protocol, TypeVar
@@ -222,11 +222,9 @@ class Driver:
         backtracking; ``None`` asks for a symbolic backtrack."""
         history: dict[Batch, tuple[GeometricState, ...]] = {}
         for geometric_attempt in range(self.limits.geometric_backtracks + 1):
-            if geometric_attempt:
-                self._backtrack(BacktrackKind.GEOMETRIC)
             self._attempt = (self._attempt[0], geometric_attempt)
             steps: tuple[tuple[Stage, Callable[[], tuple[StageStatus, Failure | None]]], ...] = (
-                (Stage.GEOMETRY, partial(self._geometry, plan, history, deadline)),
+                (Stage.GEOMETRY, partial(self._geometry, plan, history, deadline, backtracking=geometric_attempt > 0)),
                 (Stage.MOTION, partial(self._motion, deadline)),
                 (Stage.SIMULATION, partial(self._simulation, plan, deadline)),
             )
@@ -256,8 +254,15 @@ class Driver:
         )
 
     def _geometry(
-        self, plan: SymbolicPlan, history: dict[Batch, tuple[GeometricState, ...]], deadline: Deadline
+        self,
+        plan: SymbolicPlan,
+        history: dict[Batch, tuple[GeometricState, ...]],
+        deadline: Deadline,
+        *,
+        backtracking: bool,
     ) -> tuple[StageStatus, Failure | None]:
+        if backtracking:
+            self._backtrack(BacktrackKind.GEOMETRIC)
         result = self._stage(
             Stage.GEOMETRY,
             lambda: regress(
@@ -294,20 +299,25 @@ class Driver:
             return StageStatus.OK, None
         assert self._geometric_plan is not None
         request = SimulationRequest(self._geometric_plan, deadline)
-        result = self._stage(Stage.SIMULATION, lambda: simulator.simulate(request))
-        if result.status is not StageStatus.OK or result.states is None:
-            return result.status, result.failure
-        checked = self._check_simulated_states(plan, result.states)
-        self._checked = result if checked[0] is StageStatus.OK else None
-        return checked
+        result = self._stage(Stage.SIMULATION, lambda: self._simulated(simulator, request, plan))
+        self._checked = result if result.status is StageStatus.OK else None
+        return result.status, result.failure
 
-    def _check_simulated_states(
-        self, plan: SymbolicPlan, states: tuple[GeometricState, ...]
-    ) -> tuple[StageStatus, Failure | None]:
-        """The forward mapping of each simulated state must equal the plan's state."""
+    def _simulated(self, simulator: Simulator, request: SimulationRequest, plan: SymbolicPlan) -> SimulationResult:
+        """The simulator's result, failed where its states do not map forward to the plan's."""
+        result = simulator.simulate(request)
+        if result.status is not StageStatus.OK:
+            return result
+        assert result.states is not None
+        failure = self._state_mismatch(plan, result.states)
+        return result if failure is None else replace(result, status=StageStatus.FAILED, failure=failure)
+
+    def _state_mismatch(self, plan: SymbolicPlan, states: tuple[GeometricState, ...]) -> Failure | None:
+        """Why the simulated states do not match the plan's: the forward mapping of
+        each must equal the plan's state after the same step."""
         model = self.components.predicates
         if len(states) != len(plan.actions):
-            return StageStatus.FAILED, Failure(
+            return Failure(
                 Stage.SIMULATION,
                 "incomplete",
                 f"the simulator returned {len(states)} states for {len(plan.actions)} steps",
@@ -316,7 +326,7 @@ class Driver:
             seen = classify(model, self.scene, simulated)
             expected = planned.restricted_to(model.signatures)
             if seen != expected:
-                return StageStatus.FAILED, Failure(
+                return Failure(
                     Stage.SIMULATION,
                     "state_mismatch",
                     f"after step {index} ({plan.actions[index - 1]}) the simulated state differs from the plan's",
@@ -326,7 +336,7 @@ class Driver:
                         "unexpected": sorted(str(a) for a in seen.atoms - expected.atoms),
                     },
                 )
-        return StageStatus.OK, None
+        return None
 
     # --- bookkeeping ---------------------------------------------------------------
 

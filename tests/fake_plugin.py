@@ -8,6 +8,7 @@ rule, standing in for the learned one only in these control-flow tests.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, ClassVar
@@ -32,7 +33,7 @@ from tampkit.components import (
 )
 from tampkit.errors import InputError
 from tampkit.features import SIZE_A, SIZE_B, TRANSLATION
-from tampkit.model import Atom, Failure, Pose, Stage, SymbolicAction, SymbolicPlan, SymbolicState
+from tampkit.model import Atom, Failure, GeometricState, Pose, Stage, SymbolicAction, SymbolicPlan, SymbolicState
 from tampkit.registry import ComponentRegistry
 
 CALLS: dict[str, list[Any]] = {"planner": [], "optimiser": [], "motion": [], "simulator": []}
@@ -144,6 +145,8 @@ class StageParams:
     bad_input: bool = False
     """Raise :class:`InputError`, as a component that checks its input lazily would."""
     crash_when_built: bool = False
+    seconds: float = 0.0
+    """How long each call takes."""
 
 
 class FakeMotion:
@@ -156,6 +159,7 @@ class FakeMotion:
     def plan(self, request: MotionRequest) -> MotionResult:
         CALLS["motion"].append(request)
         self.calls += 1
+        time.sleep(self.params["seconds"])
         if self.params["crash"]:
             raise RuntimeError("scripted crash")
         if self.params["bad_input"]:
@@ -174,6 +178,10 @@ class SimulatorParams:
     timeout: bool = False
     refuse: bool = False
     """Fail every call, as a plan the physics cannot execute."""
+    states_short: bool = False
+    """Return one state fewer than the plan has steps."""
+    lose_cup: bool = False
+    """Return states that lack a cup (which the forward mapping cannot classify)."""
 
 
 class FakeSimulator:
@@ -195,6 +203,10 @@ class FakeSimulator:
             cup = next(iter(name for name in first.poses if name.startswith("cup")))
             dropped = first.with_poses({cup: replace(first[cup], position=(5.0, 5.0, 0.0))})
             states = (states[0], dropped, *states[2:])
+        if self.params["states_short"]:
+            states = states[:-1]
+        if self.params["lose_cup"]:
+            states = tuple(GeometricState({n: p for n, p in s.poses.items() if n != "cup1"}) for s in states)
         return SimulationResult(StageStatus.OK, states=states)
 
 

@@ -10,6 +10,7 @@ from fake_plugin import CALLS, FAKE_OVERRIDES
 
 from tampkit import hookimpl, testing
 from tampkit.cli import exit_code
+from tampkit.components import StageStatus
 from tampkit.model import Atom, Stage
 from tampkit.plugins import PluginLoadError
 from tampkit.results import ExitCode, RunStatus
@@ -110,6 +111,40 @@ def test_simulated_state_that_differs_from_the_plan_forces_a_backtrack():
     assert mismatch.details["step"] == 2
     assert "(above cup1 tray)" in mismatch.details["missing"]
     assert result.simulation is not None and result.simulation.states[1] == result.geometric_plan.steps[1].state
+
+
+def test_too_few_simulated_states_fail_the_simulation_and_observers_hear_it(tmp_path):
+    ends = []
+
+    class Recorder:
+        @hookimpl
+        def tampkit_on_stage_end(self, report):
+            ends.append((report.stage, report.status, report.failure and report.failure.reason))
+
+    overrides = [
+        *FAKE_OVERRIDES,
+        "++simulator.params.states_short=true",
+        "backtrack.geometric=1",
+        "backtrack.symbolic=0",
+    ]
+    result = testing.run(overrides, plugins={"fake": fake_plugin, "recorder": Recorder()})
+    assert result.status is RunStatus.NO_PLAN and result.geometric_backtracks == 1
+    assert [f.reason for f in result.failures] == ["incomplete", "incomplete"]
+    assert [e for e in ends if e[0] is Stage.SIMULATION] == [(Stage.SIMULATION, StageStatus.FAILED, "incomplete")] * 2
+
+
+def test_simulated_states_the_mapping_cannot_classify_are_an_error_result_not_a_crash(tmp_path):
+    result = run("++simulator.params.lose_cup=true", tmp_path=tmp_path)
+    assert result.status is RunStatus.ERROR
+    assert (result.reason.stage, result.reason.reason) == (Stage.SIMULATION, "exception")
+    assert "cup1" in result.reason.message and "Traceback" in result.reason.details["traceback"]
+    assert json.loads((tmp_path / "result.json").read_text())["status"] == "error"
+
+
+def test_a_budget_that_runs_out_in_motion_counts_no_backtrack_that_never_ran():
+    result = run("++motion.params.fail_first=1", "++motion.params.seconds=0.3", "budget.seconds=0.2")
+    assert result.status is RunStatus.TIMEOUT and result.reason.reason == "budget_exhausted"
+    assert result.geometric_backtracks == 0 and len(CALLS["optimiser"]) == 1
 
 
 def test_stage_timeout_ends_the_run_as_timeout():
