@@ -68,6 +68,16 @@ def _names_from(variable: str) -> set[str] | None:
     return {n.strip() for n in value.split(",") if n.strip()} if value else None
 
 
+def _register(manager: pluggy.PluginManager, plugin: object, name: str, origin: str) -> None:
+    """Register ``plugin`` as ``name``; :class:`PluginLoadError` naming ``origin``
+    if the plugin is loaded already or another one has the name."""
+    if manager.is_registered(plugin):
+        raise PluginLoadError(f"{origin}: plugin {name!r} is loaded already, as {manager.get_name(plugin)!r}")
+    if manager.has_plugin(name):
+        raise PluginLoadError(f"{origin}: another plugin is loaded as {name!r}")
+    manager.register(plugin, name=name)
+
+
 class PluginHost:
     """The loaded plugins: the component registry they filled and typed
     methods that call the observer hooks."""
@@ -77,8 +87,9 @@ class PluginHost:
         self._distributions = distributions
         self.registry = ComponentRegistry()
         for impl in manager.hook.tampkit_register_components.get_hookimpls():
+            arguments = {"registry": self.registry.registering_for(impl.plugin_name)}
             try:
-                impl.function(registry=self.registry.registering_for(impl.plugin_name))
+                impl.function(**{name: arguments[name] for name in impl.argnames})
             except Exception as error:  # a plugin's own code: whatever it raises names the plugin
                 raise PluginLoadError(
                     f"plugin {impl.plugin_name!r} could not register its components: {error}; "
@@ -113,7 +124,7 @@ class PluginHost:
                     f"plugin {entry_point.name!r} ({entry_point.value}) failed to import: {error}; "
                     f"disable it with {DISABLE_VARIABLE}={entry_point.name}"
                 ) from error
-            manager.register(plugin, name=entry_point.name)
+            _register(manager, plugin, entry_point.name, f"entry point {entry_point.value}")
             distributions[entry_point.name] = entry_point.dist.name if entry_point.dist else None
         for module_name in sorted(_names_from(MODULES_VARIABLE) or ()):
             try:
@@ -122,10 +133,10 @@ class PluginHost:
                 raise PluginLoadError(
                     f"{MODULES_VARIABLE}: module {module_name!r} failed to import: {error}"
                 ) from error
-            manager.register(module, name=module_name)
+            _register(manager, module, module_name, MODULES_VARIABLE)
             distributions[module_name] = None
         for name, plugin in extra_plugins:
-            manager.register(plugin, name=name)
+            _register(manager, plugin, name, "the caller's plugins")
             distributions[name] = None
         try:
             manager.check_pending()

@@ -29,13 +29,11 @@ def choices(group: str) -> list[str]:
     return sorted(p.stem for p in (resources.config_dir() / group).glob("*.yaml"))
 
 
-def _required(cfg: DictConfig, group: str) -> Mapping[str, Any]:
-    node = cfg.get(group)
+def _required(settings: Mapping[str, Any], group: str) -> Mapping[str, Any]:
+    node = settings.get(group)
     if node is None:
         raise InputError(f"no {group} selected: add +{group}=NAME (available: {', '.join(choices(group))})")
-    container = _plain(node)
-    assert isinstance(container, dict)
-    return {str(k): v for k, v in container.items()}
+    return {str(k): v for k, v in node.items()}
 
 
 def _plain(node: Any) -> Any:
@@ -51,10 +49,11 @@ def _plain(node: Any) -> Any:
         raise InputError(f"{key}: missing{hint}") from None
 
 
-def _limits_from_config(cfg: DictConfig) -> Limits:
+def _limits_from_config(settings: Mapping[str, Any]) -> Limits:
     """The run's backtracking limits and budget; raises :class:`InputError`
     naming each key whose value cannot be used."""
-    geometric, symbolic, seconds = cfg.backtrack.geometric, cfg.backtrack.symbolic, cfg.budget.seconds
+    backtrack = settings["backtrack"]
+    geometric, symbolic, seconds = backtrack["geometric"], backtrack["symbolic"], settings["budget"]["seconds"]
     problems = [
         f"backtrack.{key}={value}: must be 0 or more"
         for key, value in (("geometric", geometric), ("symbolic", symbolic))
@@ -70,24 +69,27 @@ def _limits_from_config(cfg: DictConfig) -> Limits:
 def build_driver(cfg: DictConfig, host: PluginHost, output_dir: Path | None) -> Driver:
     """Everything a run needs, from the config; raises :class:`InputError`
     naming the culprit when something cannot be used."""
-    robot = robot_from_config(_required(cfg, "robot"))
-    scene = scene_from_config(_required(cfg, "scene"))
-    domain = domain_from_config(_plain(cfg.domain))
-    limits = _limits_from_config(cfg)
-    if cfg.seed < 0:
-        raise InputError(f"seed={cfg.seed}: must be 0 or more (numpy's generators take no negative seed)")
-    context = ComponentContext(params={}, scene=scene, robot=robot, seed=cfg.seed, output_dir=output_dir)
-    built: dict[ComponentKind, object | None] = {}
-    for kind in ComponentKind:
-        node = cfg[kind.value]
-        built[kind] = build_component(host.registry, kind, node.name, _plain(node.params), context)
+    settings = _plain(cfg)
+    robot = robot_from_config(_required(settings, "robot"))
+    scene = scene_from_config(_required(settings, "scene"))
+    domain = domain_from_config(settings["domain"])
+    limits = _limits_from_config(settings)
+    seed = settings["seed"]
+    if seed < 0:
+        raise InputError(f"seed={seed}: must be 0 or more (numpy's generators take no negative seed)")
+    context = ComponentContext(params={}, scene=scene, robot=robot, seed=seed, output_dir=output_dir)
+    chosen = {kind: settings[kind.value] for kind in ComponentKind}
+    built = {
+        kind: build_component(host.registry, kind, node["name"], node["params"], context)
+        for kind, node in chosen.items()
+    }
     components = Components(
         planner=built[ComponentKind.SYMBOLIC_PLANNER],  # type: ignore[arg-type]
         predicates=built[ComponentKind.PREDICATE_MODEL],  # type: ignore[arg-type]
         optimiser=built[ComponentKind.GEOMETRY_OPTIMISER],  # type: ignore[arg-type]
         motion=built[ComponentKind.MOTION_PLANNER],  # type: ignore[arg-type]
         simulator=built[ComponentKind.SIMULATOR],  # type: ignore[arg-type]
-        names={kind.value: cfg[kind.value].name for kind in ComponentKind},
+        names={kind.value: node["name"] for kind, node in chosen.items()},
     )
     return Driver(
         scene=scene,
@@ -96,9 +98,9 @@ def build_driver(cfg: DictConfig, host: PluginHost, output_dir: Path | None) -> 
         components=components,
         observers=host,
         limits=limits,
-        seed=cfg.seed,
+        seed=seed,
         output_dir=output_dir,
-        output=_plain(cfg.output),
+        output=settings["output"],
     )
 
 
@@ -121,9 +123,16 @@ def write_result(result: RunResult, output_dir: Path) -> Path:
     output_dir.mkdir(parents=True, exist_ok=True)
     path = output_dir / RESULT_FILE
     written = path.with_name(f".{RESULT_FILE}.{os.getpid()}")
-    written.write_text(json.dumps(result.to_dict(), indent=2) + "\n")
+    written.write_text(json.dumps(result.to_dict(), indent=2, default=_json_value) + "\n")
     os.replace(written, path)
     return path
+
+
+def _json_value(value: object) -> object:
+    """What JSON cannot hold itself, as it best can: an array or number type of
+    a plugin's library (with ``tolist``, as numpy's) as lists and numbers, else its text."""
+    to_list = getattr(value, "tolist", None)
+    return to_list() if callable(to_list) else str(value)
 
 
 def execute(cfg: DictConfig, output_dir: Path | None, host: PluginHost | None = None) -> RunResult:

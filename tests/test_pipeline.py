@@ -3,17 +3,20 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import fake_plugin
+import numpy as np
 import pytest
 from fake_plugin import CALLS, FAKE_OVERRIDES
 
 from tampkit import hookimpl, testing
 from tampkit.cli import exit_code
 from tampkit.components import StageStatus
-from tampkit.model import Atom, Stage
+from tampkit.model import Atom, Failure, Stage
 from tampkit.plugins import PluginLoadError
-from tampkit.results import ExitCode, RunStatus
+from tampkit.results import ExitCode, RunResult, RunStatus
+from tampkit.runner import write_result
 
 
 @pytest.fixture(autouse=True)
@@ -300,3 +303,18 @@ def test_every_geometry_request_gets_its_own_seed_and_the_same_seed_gives_the_sa
     assert len(first) == 2 and len(set(first)) == 2  # the geometric backtrack draws anew
     assert seeds() == first
     assert not set(seeds("seed=1")) & set(first)
+
+
+@pytest.mark.parametrize("key", ["seed", "planner.name", "backtrack.geometric", "budget.seconds"])
+def test_a_value_left_missing_anywhere_is_bad_input_naming_its_key(key):
+    result = run(f"{key}=???")
+    assert result.status is RunStatus.ERROR and result.reason.bad_input
+    assert result.reason.message == f"{key}: missing"
+
+
+def test_failure_details_from_a_plugins_library_are_written_as_json(tmp_path):
+    details = {"gap": np.float64(0.5), "joints": np.array([1.0, 2.0]), "where": Path("/somewhere")}
+    failure = Failure(Stage.MOTION, "no_path", "no path", details)
+    write_result(RunResult(RunStatus.NO_PLAN, "tray_a", None, 0, failures=(failure,)), tmp_path)
+    written = json.loads((tmp_path / "result.json").read_text())["failures"][0]["details"]
+    assert written == {"gap": 0.5, "joints": [1.0, 2.0], "where": "/somewhere"}

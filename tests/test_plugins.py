@@ -62,6 +62,29 @@ def test_modules_variable_names_a_module_that_does_not_import(monkeypatch):
         PluginHost.load()
 
 
+def test_a_module_variable_naming_a_loaded_plugin_is_a_load_error_naming_both(monkeypatch):
+    monkeypatch.setenv("TAMPKIT_PLUGIN_MODULES", "tampkit_plugins.kde")
+    with pytest.raises(PluginLoadError, match=r"'tampkit_plugins\.kde' is loaded already, as 'kde'"):
+        PluginHost.load()
+
+
+def test_a_plugin_name_given_twice_is_a_load_error():
+    with pytest.raises(PluginLoadError, match="another plugin is loaded as 'kde'"):
+        PluginHost.load(extra_plugins=[("kde", fake_plugin)])
+
+
+def test_a_registration_hook_may_take_no_registry():
+    called = []
+
+    class Quiet:
+        @hookimpl
+        def tampkit_register_components(self) -> None:
+            called.append(True)
+
+    PluginHost.load(extra_plugins=[("quiet", Quiet())])
+    assert called == [True]
+
+
 def test_misspelt_hook_fails_loudly():
     class Misspelt:
         @hookimpl
