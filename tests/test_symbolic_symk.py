@@ -11,6 +11,7 @@ from test_symbolic_planner import every_plan
 from tampkit import resources
 from tampkit.components import StageStatus, SymbolicPlanRequest, SymbolicProblem
 from tampkit.model import Failure, Stage, SymbolicPlan, SymbolicState
+from tampkit.timing import Deadline
 
 DOMAIN = resources.config_dir() / "domain" / "cups.pddl"
 GOAL = "(and (forall (?c - cup) (not (touching ?c table))) (forall (?x) (not (holds ?x))))"
@@ -76,3 +77,11 @@ def test_the_same_problem_gives_the_same_plans() -> None:
     """SymK orders plans of equal cost differently from run to run; the planner does not."""
     runs = {tuple(every_plan(SymkPlanner(SymkParams(number_of_plans=4)), problem(2))[0]) for _ in range(3)}
     assert len(runs) == 1
+
+
+def test_a_run_cut_short_by_the_deadline_is_run_again_by_the_next_call() -> None:
+    planner = SymkPlanner(SymkParams(number_of_plans=4))
+    cut = planner.plan(SymbolicPlanRequest(problem(2), deadline=Deadline.after(0.05)))
+    assert cut.status is StageStatus.TIMEOUT
+    again = planner.plan(SymbolicPlanRequest(problem(2)))
+    assert again.status is StageStatus.OK and again.plan is not None

@@ -71,7 +71,8 @@ class SymkPlanner(UnifiedPlanner[SymkParams]):
                 return self.engine_failure(task, Outcome.TIMEOUT, request)
             wanted = self.params.number_of_plans if enumeration is None else 4 * enumeration.wanted
             enumeration = self._enumerate(task, min(wanted, self.params.max_plans), limit.remaining())
-            self._enumerations[key] = enumeration
+            if enumeration.outcome is Outcome.SOLVED:  # a run cut short is run again by a later call
+                self._enumerations[key] = enumeration
 
     def _enumerate(self, task: Task, wanted: int, seconds: float) -> Enumeration:
         """One SymK run for up to ``wanted`` plans (on the problem without its
