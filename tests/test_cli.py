@@ -441,6 +441,7 @@ def test_an_unknown_config_choice_is_one_line_with_the_choices(tmp_path, args, m
             ["optimiser.params.penetration_weight=-1"],
             "optimiser.params: penetration_weight, collision_margin and settle_limit must not be negative",
         ),
+        (["optimiser.params.mask_scale=nan"], "optimiser.params: mask_scale=nan: must be a finite number"),
         (
             ["simulator.params.cup_wall=0.02"],
             "simulator.params.cup_wall=0.02, nest_offset=0.027: cup1: a cup 0.1 m high",
@@ -453,6 +454,7 @@ def test_an_unknown_config_choice_is_one_line_with_the_choices(tmp_path, args, m
         "kde-candidates",
         "kde-bandwidth",
         "bfgs-weight",
+        "bfgs-nan",
         "sapien-cup-design",
     ],
 )

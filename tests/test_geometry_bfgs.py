@@ -64,6 +64,7 @@ def test_a_mask_moves_the_next_solution_away(model: PredicateModel) -> None:
     ("literals", "reason"),
     [
         ((Literal(Atom("above", ("cup", "cup"))),), "self_relation"),
+        ((Literal(Atom("above", ("cup",))),), "wrong_arity"),
         ((Literal(Atom("above", ("cup", "tray"))), Literal(Atom("above", ("cup", "tray")), False)), "contradiction"),
     ],
 )

@@ -7,6 +7,7 @@ Choose it with ``optimiser=bfgs``; its parameters are in ``conf/optimiser/bfgs.y
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 from tampkit_plugins.bfgs.params import BfgsParams
@@ -26,6 +27,9 @@ def build(context: ComponentContext) -> BfgsOptimiser:
     from tampkit_plugins.bfgs.optimiser import BfgsOptimiser
 
     params = BfgsParams(**context.params)
+    not_finite = [f"{k}={v}" for k, v in vars(params).items() if isinstance(v, float) and not math.isfinite(v)]
+    if not_finite:
+        raise InputError(f"optimiser.params: {', '.join(not_finite)}: must be a finite number")
     if min(params.restarts, params.max_iterations, params.evaluations) < 1 or params.patience < 0:
         raise InputError(
             "optimiser.params: restarts, max_iterations and evaluations must be at least 1, patience at least 0"

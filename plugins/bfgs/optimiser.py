@@ -78,8 +78,15 @@ def static_problems(request: GeometryRequest) -> GeometryResult | None:
     by_atom: dict[object, bool] = {}
     for literal in request.literals:
         atom = literal.atom
-        if atom.predicate not in request.model.signatures:
+        signature = request.model.signatures.get(atom.predicate)
+        if signature is None:
             return _failure(f"{literal} is not a learned predicate", reason="unknown_predicate", literal=str(literal))
+        if len(atom.args) != signature.arity:
+            return _failure(
+                f"{literal} has {len(atom.args)} arguments, but {atom.predicate} takes {signature.arity}",
+                reason="wrong_arity",
+                literal=str(literal),
+            )
         if any(a not in names for a in atom.args):
             return _failure(f"{literal} names an unknown object", reason="unknown_object", literal=str(literal))
         if len(set(atom.args)) != len(atom.args) and literal.positive:
