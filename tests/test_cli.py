@@ -427,6 +427,15 @@ def test_an_unknown_config_choice_is_one_line_with_the_choices(tmp_path, args, m
         (["motion.params.via_detour=0.5"], "motion.params.via_detour=0.5: must be 1 or more"),
         (["planner.params.time_limit=-1"], "planner.params: time_limit=-1.0 and memory_limit_mb=4096 must be positive"),
         (
+            ["planner=symk", "planner.params.number_of_plans=0"],
+            "planner.params: number_of_plans=0 must be at least 1 and at most max_plans=64",
+        ),
+        (
+            ["planner=symk", "planner.params.search='symk_fw(plan_selection=unordered(num_plans={n}))'"],
+            "planner.params.search='symk_fw(plan_selection=unordered(num_plans={n}))': KeyError('n');"
+            " only {number_of_plans} may stand in braces",
+        ),
+        (
             [
                 "predicates.params.predicates.above.bandwidth=null",
                 "predicates.params.predicates.above.bandwidth_candidates=[]",
@@ -451,6 +460,8 @@ def test_an_unknown_config_choice_is_one_line_with_the_choices(tmp_path, args, m
         "ompl-steps",
         "ompl-detour",
         "planner-time",
+        "symk-plans",
+        "symk-search",
         "kde-candidates",
         "kde-bandwidth",
         "bfgs-weight",

@@ -194,11 +194,9 @@ class PlannerClient:
         """The planner for one run: the scene's movable objects may be marked
         ``(movable x)``, and the configured domain is checked against the scene."""
         params = params_type(**context.params)
-        if not params.time_limit > 0 or not params.memory_limit_mb > 0:
-            raise InputError(
-                f"planner.params: time_limit={params.time_limit} and memory_limit_mb={params.memory_limit_mb}"
-                " must be positive"
-            )
+        problems = params.problems()
+        if problems:
+            raise InputError("; ".join(problems))
         check = None
         if params.domain:
             try:

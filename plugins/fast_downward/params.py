@@ -41,6 +41,14 @@ class PlannerParams:
     action_costs: dict[str, int] = field(default_factory=lambda: {"stack": 2})
     primitives: dict[str, Any] = field(default_factory=_cups_primitives)
 
+    def problems(self) -> list[str]:
+        """What is wrong with these values, a line each naming its key."""
+        if self.time_limit > 0 and self.memory_limit_mb > 0:
+            return []
+        return [
+            f"planner.params: time_limit={self.time_limit} and memory_limit_mb={self.memory_limit_mb} must be positive"
+        ]
+
 
 @dataclass
 class FastDownwardParams(PlannerParams):
@@ -62,3 +70,19 @@ class SymkParams(PlannerParams):
     number_of_plans: int = 16
     max_plans: int = 64
     search: str = "symk_fw(plan_selection=unordered(num_plans={number_of_plans},dump_plans=true))"
+
+    def problems(self) -> list[str]:
+        """What is wrong with these values, a line each naming its key."""
+        found = super().problems()
+        if not 1 <= self.number_of_plans <= self.max_plans:
+            found.append(
+                f"planner.params: number_of_plans={self.number_of_plans} must be at least 1"
+                f" and at most max_plans={self.max_plans}"
+            )
+        try:
+            self.search.format(number_of_plans=1)
+        except (KeyError, IndexError, ValueError) as error:
+            found.append(
+                f"planner.params.search={self.search!r}: {error!r}; only {{number_of_plans}} may stand in braces"
+            )
+        return found
