@@ -12,11 +12,12 @@ import functools
 import os
 import signal
 import sys
+import threading
 import time
 import warnings
 from dataclasses import replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from tampkit.components import ComponentKind
 from tampkit.plugins import PluginHost, PluginLoadError
@@ -198,6 +199,8 @@ def apply_overrides_as_tampkit_does() -> None:
     )
 
 
+INTERRUPTED = "tampkit: interrupted"
+"""What an interrupted command prints (one line, no traceback)."""
 _CONFIG_OPTIONS = ("--config-dir", "-cd", "--config-name", "-cn", "--config-path", "-cp")
 """Hydra's options that take a value and choose where the config comes from."""
 
@@ -302,41 +305,39 @@ def main() -> None:
 
 def console_main() -> None:
     """The ``tampkit`` console script: :func:`main`, in a process that ends as
-    soon as its exit handlers have run (they stop the helper processes),
-    without the interpreter's teardown of every module and object: with
-    SAPIEN, OMPL and SciPy loaded that takes 0.15-0.3 s, longer than a one-cup
-    run, and nothing tampkit writes needs it. Where exit handlers were
-    registered before it (a coverage hook, say), the process ends as usual."""
-    ending: list[int | None] = [int(ExitCode.ERROR)]  # the exit status; None once interrupted
-    if getattr(atexit, "_ncallbacks", lambda: 1)() == 0:  # CPython's count of exit handlers
-        atexit.register(_end_process, ending)  # the first, so it runs after every other exit handler
+    the interpreter would end it (it waits for the other threads, then runs
+    the exit handlers, which stop the helper processes), but without its
+    teardown of every module and object: with SAPIEN, OMPL and SciPy loaded
+    that takes 0.15-0.3 s, longer than a one-cup run, and nothing tampkit
+    writes needs it."""
     try:
         main()
     except SystemExit as stop:
-        ending[0] = 0 if stop.code is None else stop.code if isinstance(stop.code, int) else 1
-        raise
+        _end_process(0 if stop.code is None else stop.code if isinstance(stop.code, int) else 1)
     except KeyboardInterrupt:
-        ending[0] = None
-        raise
+        print(INTERRUPTED, file=sys.stderr)
+        _end_process(None)
+    _end_process(0)
 
 
 def _report_interrupt(kind: type[BaseException], error: BaseException, traceback: TracebackType | None) -> None:
     """How an interrupted command reports it: one line."""
-    print("tampkit: interrupted", file=sys.stderr)
+    print(INTERRUPTED, file=sys.stderr)
 
 
-def _end_process(ending: list[int | None]) -> None:
-    """Flush the standard streams and logging, and end the process at once:
-    with exit status ``ending[0]``, or by SIGINT where it is ``None``."""
-    import logging
-
-    logging.shutdown()
+def _end_process(status: int | None) -> NoReturn:
+    """Wait for the other threads, run the exit handlers, flush the standard
+    streams and end the process at once (the first steps of the interpreter's
+    own finalisation, in its order): with exit status ``status``, or by SIGINT
+    where it is ``None``."""
+    threading._shutdown()  # type: ignore[attr-defined]
+    atexit._run_exitfuncs()
     sys.stdout.flush()
     sys.stderr.flush()
-    if ending[0] is None:
+    if status is None:
         signal.signal(signal.SIGINT, signal.SIG_DFL)
         os.kill(os.getpid(), signal.SIGINT)
-    os._exit(128 + signal.SIGINT if ending[0] is None else ending[0])
+    os._exit(128 + signal.SIGINT if status is None else status)
 
 
 def _command() -> None:
