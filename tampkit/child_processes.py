@@ -119,9 +119,9 @@ class HelperProcess:
 
     def stderr_tail(self, characters: int) -> str:
         """The last ``characters`` the process wrote to its standard error."""
-        self._stderr.seek(0, os.SEEK_END)
-        self._stderr.seek(max(0, self._stderr.tell() - characters))
-        return self._stderr.read().decode(errors="replace")
+        descriptor = self._stderr.fileno()  # shared with the process: read it without moving its offset
+        size = os.fstat(descriptor).st_size
+        return os.pread(descriptor, characters, max(0, size - characters)).decode(errors="replace")
 
 
 class _Helper(Protocol):
