@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import pickle
 import sys
 
 import fake_plugin
@@ -110,3 +111,19 @@ def test_the_worker_runs_at_a_lower_priority_than_the_run(tmp_path, fresh_worker
     testing.run(FAKE_OVERRIDES, plugins={"fake": fake_plugin}, output_dir=tmp_path)
     ours = os.getpriority(os.PRIO_PROCESS, 0)
     assert os.getpriority(os.PRIO_PROCESS, client.worker.current.process.pid) == min(ours + client.WORKER_NICENESS, 19)
+
+
+def test_a_job_that_does_not_pickle_is_one_warning_and_the_worker_serves_the_next_run(
+    tmp_path, capsys, fresh_worker, monkeypatch
+):
+    def refuse(job):
+        raise pickle.PicklingError("scripted")
+
+    with monkeypatch.context() as patch:
+        patch.setattr(client.pickle, "dumps", refuse)
+        result = testing.run(FAKE_OVERRIDES, plugins={"fake": fake_plugin}, output_dir=tmp_path / "refused")
+    assert result.status is RunStatus.SOLVED and (tmp_path / "refused" / "plan.html").exists()
+    lines = capsys.readouterr().err.splitlines()
+    assert lines == ["tampkit: warning: could not write the pictures: PicklingError: scripted"]
+    testing.run(FAKE_OVERRIDES, plugins={"fake": fake_plugin}, output_dir=tmp_path / "next")
+    assert (tmp_path / "next" / "pictures" / "final.png").exists() and capsys.readouterr().err == ""

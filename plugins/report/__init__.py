@@ -75,7 +75,8 @@ class Reporter:
         if output_dir is None or self._scene is None or result.geometric_plan is None:
             return
         failures = [self._not_started] if self._not_started else []
-        if self._worker is not None:
+        drawing = self._worker
+        if drawing is not None:
             heatmaps = None
             if self._options.get("heatmaps", True) and self._model is not None and result.symbolic_plan:
                 from tampkit_plugins.report.heatmaps import plan_heatmaps
@@ -89,7 +90,11 @@ class Reporter:
                 robot = robot_lines(result.simulation, len(result.geometric_plan.steps))
             except Exception as error:  # a malformed robot track: the pictures without the robot
                 failures.append(failure("robot in the pictures", error))
-            self._worker.send(PicturesJob(self._scene, result.geometric_plan, output_dir / "pictures", heatmaps, robot))
+            try:
+                drawing.send(PicturesJob(self._scene, result.geometric_plan, output_dir / "pictures", heatmaps, robot))
+            except Exception as error:  # a job that does not pickle: nothing was sent
+                failures.append(failure("pictures", error))
+                drawing = None
         if self._options.get("animation", True):
             try:
                 from tampkit_plugins.report.animation import animate_plan
@@ -97,8 +102,8 @@ class Reporter:
                 animate_plan(self._scene, result.geometric_plan, output_dir / "plan.html", result.simulation)
             except Exception as error:  # whatever goes wrong drawing, the run's result stands
                 failures.append(failure("animation", error))
-        if self._worker is not None:
-            failures += self._worker.answer()
+        if drawing is not None:
+            failures += drawing.answer()
         for line in failures:
             print(f"tampkit: warning: {line}", file=sys.stderr)
 

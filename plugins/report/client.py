@@ -44,11 +44,13 @@ class DrawingWorker(HelperProcess):
         """Have the worker start drawing ``job``; it must have finished
         :data:`DRAW_SECONDS` from now, or it is stopped (see :meth:`answer`)."""
         assert self.process.stdin is not None
+        data = pickle.dumps(job)  # what does not pickle raises here, before anything is sent
         self._sent = time.monotonic()
         self._watchdog = threading.Timer(DRAW_SECONDS, self.process.kill)
+        self._watchdog.daemon = True  # a process that ends sooner does not wait for it
         self._watchdog.start()
         with suppress(BrokenPipeError):  # the worker has ended: the answer says how
-            pickle.dump(job, self.process.stdin)
+            self.process.stdin.write(data)
             self.process.stdin.flush()
 
     def answer(self) -> list[str]:

@@ -10,6 +10,7 @@ ends when its standard input closes.
 from __future__ import annotations
 
 import json
+import os
 import pickle
 import sys
 
@@ -27,13 +28,17 @@ def draw_pictures(job: PicturesJob) -> list[str]:
 
 
 def main() -> None:
-    """Serve jobs until standard input closes."""
+    """Serve jobs until standard input closes. The answers go to the standard
+    output as it was at start; what anything else prints there goes to standard error."""
+    answers = os.fdopen(os.dup(sys.stdout.fileno()), "w")
+    os.dup2(sys.stderr.fileno(), sys.stdout.fileno())
     while True:
         try:
             job = pickle.load(sys.stdin.buffer)
         except EOFError:
             return
-        print(json.dumps(draw_pictures(job)), flush=True)
+        answers.write(json.dumps(draw_pictures(job)) + "\n")
+        answers.flush()
 
 
 if __name__ == "__main__":
