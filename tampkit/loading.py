@@ -35,7 +35,7 @@ class DomainSpec:
 
     def primitive(self, action: str) -> Primitive:
         """The primitive of an action schema; unknown schemas ask for no motion."""
-        return self.primitives.get(action, Primitive(PrimitiveKind.NONE))
+        return self.primitives.get(action.lower(), Primitive(PrimitiveKind.NONE))
 
 
 def _pose(node: Mapping[str, Any], where: str) -> Pose:
@@ -136,8 +136,14 @@ def domain_from_config(node: Mapping[str, Any]) -> DomainSpec:
         raise InputError(f"domain.pddl: {error}") from error
     primitives = {}
     for action, spec in node["primitives"].items():
+        index = spec["object_arg"]
+        if not isinstance(index, int) or isinstance(index, bool) or index < 0:
+            raise InputError(
+                f"domain.primitives.{action}.object_arg={index!r}: must be 0 or more"
+                " (which of the action's arguments is the object it handles)"
+            )
         try:
-            primitives[action.lower()] = Primitive(PrimitiveKind(spec["kind"]), spec["object_arg"])
+            primitives[action.lower()] = Primitive(PrimitiveKind(spec["kind"]), index)
         except ValueError:
             choices = ", ".join(k.value for k in PrimitiveKind)
             raise InputError(f"domain.primitives.{action}.kind={spec['kind']!r}: choose one of {choices}") from None

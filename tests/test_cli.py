@@ -451,6 +451,8 @@ def test_an_unknown_config_choice_is_one_line_with_the_choices(tmp_path, args, m
             "optimiser.params: penetration_weight, collision_margin and settle_limit must not be negative",
         ),
         (["optimiser.params.mask_scale=nan"], "optimiser.params: mask_scale=nan: must be a finite number"),
+        (["domain.primitives.move.object_arg=5"], "domain.primitives.move.object_arg=5: move has 2 parameters"),
+        (["domain.primitives.stack.object_arg=-1"], "domain.primitives.stack.object_arg=-1: must be 0 or more"),
         (
             ["simulator.params.cup_wall=0.02"],
             "simulator.params.cup_wall=0.02, nest_offset=0.027: cup1: a cup 0.1 m high",
@@ -466,6 +468,8 @@ def test_an_unknown_config_choice_is_one_line_with_the_choices(tmp_path, args, m
         "kde-bandwidth",
         "bfgs-weight",
         "bfgs-nan",
+        "primitive-argument",
+        "primitive-negative",
         "sapien-cup-design",
     ],
 )

@@ -262,6 +262,13 @@ def test_bad_initial_atoms_and_types_are_input_errors(planner: FastDownwardPlann
         planner.plan(SymbolicPlanRequest(problem(1, NO_CUP_ON_TABLE, extra={"plate1": "plate"})))
 
 
+def test_a_primitive_naming_no_action_of_the_domain_is_an_input_error() -> None:
+    primitives = {"mvoe": {"kind": "move", "object_arg": 0}}
+    planner = FastDownwardPlanner(FastDownwardParams(primitives=primitives))
+    with pytest.raises(InputError, match=r"domain\.primitives\.mvoe: .*cups\.pddl has no action 'mvoe'"):
+        planner.check(problem(1, NO_CUP_ON_TABLE))
+
+
 def test_a_malformed_domain_is_an_input_error_with_file_and_line(planner: FastDownwardPlanner, tmp_path: Path) -> None:
     text = DOMAIN.read_text().replace("(:action release", "(:actoin release")
     broken = tmp_path / "broken.pddl"

@@ -25,6 +25,7 @@ from tampkit_plugins.fast_downward.problem import Frame, frame
 from tampkit_plugins.fast_downward.results import planner_failure
 
 from tampkit.components import StageStatus, SymbolicPlanRequest, SymbolicPlanResult, SymbolicProblem
+from tampkit.errors import InputError
 from tampkit.model import Atom, SymbolicAction, SymbolicPlan, SymbolicState
 
 ParamsT = TypeVar("ParamsT", bound=PlannerParams)
@@ -57,10 +58,24 @@ class UnifiedPlanner(ABC, Generic[ParamsT]):
 
     def check(self, problem: SymbolicProblem) -> None:
         """Raise :class:`InputError` if the domain, the action costs, an
-        object, an atom or the goal is unusable."""
+        object, an atom, the goal or the primitives map (an action the domain
+        lacks, an argument it does not have) is unusable."""
         found = self.frame(problem)
         found.facts(problem.initial.atoms, "initial state")
         found.domain.text(self.params.action_costs)
+        actions = found.domain.actions
+        for name, spec in self.params.primitives.items():
+            action = actions.get(name.lower())
+            if action is None:
+                raise InputError(
+                    f"domain.primitives.{name}: {found.domain.path} has no action {name!r}"
+                    f" (its actions: {', '.join(sorted(actions))})"
+                )
+            index = spec.get("object_arg", 0)
+            if not 0 <= index < len(action.parameters):
+                raise InputError(
+                    f"domain.primitives.{name}.object_arg={index}: {name} has {len(action.parameters)} parameters"
+                )
 
     def frame(self, problem: SymbolicProblem) -> Frame:
         """The objects and goal of ``problem`` in the terms of its domain."""
