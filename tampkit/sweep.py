@@ -170,35 +170,38 @@ def summary_row(job_dir: Path) -> dict[str, Any]:
     overrides = _overrides(job_dir)
     row["overrides"] = " ".join(overrides)
     try:
-        result = json.loads((job_dir / RESULT_FILE).read_text())
-        times, backtracks, plan = result["times"], result["backtracks"], result["plan"]
+        row.update(_result_fields(json.loads((job_dir / RESULT_FILE).read_text()), overrides))
     except (OSError, ValueError, KeyError, TypeError) as error:
         if isinstance(error, FileNotFoundError):
             reason = "the job wrote no result.json (it crashed or was killed)"
         else:
             reason = f"its result.json cannot be read ({type(error).__name__}: {error})"
         row.update(status="missing", outcome="failed", reason=reason)
-        return row
-    objects = result.get("objects", {})
-    row.update(
-        scene=result["scene"],
-        robot=result["robot"] or "",
+    return row
+
+
+def _result_fields(result: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
+    """A job's row from its ``result.json`` document; a key it lacks raises :class:`KeyError`."""
+    times, backtracks, plan, objects = result["times"], result["backtracks"], result["plan"], result.get("objects", {})
+    fields = {
+        "scene": result["scene"],
+        "robot": result["robot"] or "",
         # a job refused before its scene was built has no objects: the cups it asked for
-        cups=sum(kind == "cup" for kind in objects.values())
+        "cups": sum(kind == "cup" for kind in objects.values())
         if objects
         else override_values(overrides).get("scene.cups", ""),
-        seed=result["seed"],
-        status=result["status"],
-        outcome=outcome(result),
-        actions=len(plan["actions"]) if plan else "",
-        geometric_backtracks=backtracks["geometric"],
-        symbolic_backtracks=backtracks["symbolic"],
+        "seed": result["seed"],
+        "status": result["status"],
+        "outcome": outcome(result),
+        "actions": len(plan["actions"]) if plan else "",
+        "geometric_backtracks": backtracks["geometric"],
+        "symbolic_backtracks": backtracks["symbolic"],
         **{f"{stage}_s": round(times[stage], 3) for stage in STAGES},
-    )
+    }
     if result["status"] != "solved" and result["failures"]:
         last = result["failures"][-1]
-        row["reason"] = f"{last['stage']}: {last['reason']}"
-    return row
+        fields["reason"] = f"{last['stage']}: {last['reason']}"
+    return fields
 
 
 def _tray(row: dict[str, Any]) -> tuple[str, int] | None:

@@ -150,6 +150,18 @@ def test_a_job_whose_result_cannot_be_read_costs_only_its_own_row(tmp_path):
     assert [row["outcome"] for row in read(tmp_path, "table3")] == ["failed", "failed", "individual"]  # the others
 
 
+def test_a_job_whose_result_lacks_a_key_costs_only_its_own_row(tmp_path):
+    backtracking_sweep(tmp_path)
+    document = json.loads((tmp_path / "1" / "result.json").read_text())
+    del document["times"]
+    (tmp_path / "1" / "result.json").write_text(json.dumps(document))
+    summarise(tmp_path)
+    rows = read(tmp_path, "summary")
+    assert [row["status"] for row in rows] == ["no_plan", "missing", "no_plan", "solved"]
+    assert rows[1]["reason"] == "its result.json cannot be read (KeyError: 'times')"
+    assert [row["outcome"] for row in read(tmp_path, "table3")] == ["failed", "failed", "individual"]
+
+
 def test_table3_gives_the_papers_outcome_of_each_of_its_runs(tmp_path):
     make_job(tmp_path, 0, ["+robot=kuka", "+scene=tray_f", "scene.cups=4"], scene="tray_f")
     make_job(tmp_path, 1, ["+robot=kuka", "+scene=tray_a", "scene.cups=1"], scene="tray_a", cups=1)
