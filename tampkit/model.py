@@ -179,7 +179,7 @@ class Atom:
     def parse(cls, text: str) -> Atom:
         """Parse ``(above cup1 tray)`` or ``above cup1 tray``."""
         words = text.strip().removeprefix("(").removesuffix(")").split()
-        if not words:
+        if not words or any(c in word for word in words for c in "()"):
             raise ValueError(f"not an atom: {text!r}")
         return cls(words[0].lower(), tuple(w.lower() for w in words[1:]))
 

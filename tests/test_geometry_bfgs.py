@@ -28,7 +28,7 @@ def model() -> PredicateModel:
 
 def _request(model: PredicateModel, goal: str, cups: int, **kwargs: object) -> GeometryRequest:
     scene = paper_scene("tray_a", cups)
-    literals = parse_literals(goal, "test")
+    literals = parse_literals(f"(and {goal})", "test")
     place = tuple(sorted({a for lit in literals for a in lit.atom.args if a.startswith("cup")}))
     fixed = GeometricState({n: p for n, p in scene.initial.poses.items() if n not in place})
     return GeometryRequest(scene, model, place, fixed, literals, **kwargs)  # type: ignore[arg-type]

@@ -58,8 +58,16 @@ def test_table1_classifies_every_atom_correctly(tmp_path: Path) -> None:
         (["report=heatmap", "report.cup=mug"], "report.cup='mug': tray_a has no such object (objects: table, tray,"),
         (["report=heatmap", "+report.poses.mug=[0, 0, 0]"], "report.poses.mug='mug': tray_a has no such object"),
         (["report=table1", "report.atoms=['(above mug tray)']"], "report.atoms: (above mug tray): no predicate"),
+        (
+            ["report=table2", "report.goals.a='(and (above cup tray) (touching cup'"],
+            "report.goals.a: '(' at line 1, column 23 is never closed",
+        ),
+        (
+            ["report=table2", "report.goals.a='(or (above cup tray) (touching cup tray))'"],
+            "report.goals.a: expected an atom or (not atom) at line 1, column 1",
+        ),
     ],
-    ids=["heatmap-cup", "heatmap-pose", "table1-atom"],
+    ids=["heatmap-cup", "heatmap-pose", "table1-atom", "table2-unclosed", "table2-or"],
 )
 def test_a_report_naming_what_its_scene_lacks_is_one_line(tmp_path: Path, settings: list[str], message: str) -> None:
     command = [sys.executable, "-c", "from tampkit_plugins.paper.app import main; main()", *settings]

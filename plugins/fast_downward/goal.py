@@ -10,88 +10,18 @@ is true of the objects of that type.
 
 from __future__ import annotations
 
-import re
 from collections.abc import Iterator
-from dataclasses import dataclass
 from typing import Any
 
 import unified_planning.model as upm
 from unified_planning.model import FNode, Problem
 
 from tampkit.errors import InputError
-
-_TOKEN = re.compile(r"\(|\)|[^\s()]+")
-
-
-@dataclass(frozen=True)
-class Token:
-    """One token of the goal text and where it starts (1-based)."""
-
-    text: str
-    line: int
-    column: int
-
-
-@dataclass(frozen=True)
-class Node:
-    """A parsed s-expression: a token, or a list of nodes opened at ``start``."""
-
-    start: Token
-    items: tuple[Node, ...] | None = None
-
-    @property
-    def is_list(self) -> bool:
-        """Whether this is a parenthesised list rather than a token."""
-        return self.items is not None
-
-    @property
-    def word(self) -> str:
-        """The token's text in lower case (PDDL is case-insensitive)."""
-        return self.start.text.lower()
+from tampkit.sexpr import Node, at, parse
 
 
 class GoalError(InputError):
     """A goal expression that cannot be used."""
-
-
-def _tokens(text: str) -> Iterator[Token]:
-    for number, line in enumerate(text.splitlines(), start=1):
-        code = line.split(";", 1)[0]
-        for match in _TOKEN.finditer(code):
-            yield Token(match.group(), number, match.start() + 1)
-
-
-def parse_sexpr(text: str, where: str) -> Node:
-    """The single s-expression of ``text``; :class:`GoalError` on unbalanced parentheses."""
-    stack: list[tuple[Token, list[Node]]] = []
-    result: Node | None = None
-    for token in _tokens(text):
-        if result is not None:
-            raise GoalError(f"{where}: unexpected {token.text!r} after the goal at {_at(token)}")
-        if token.text == "(":
-            stack.append((token, []))
-        elif token.text == ")":
-            if not stack:
-                raise GoalError(f"{where}: unbalanced ')' at {_at(token)}")
-            start, items = stack.pop()
-            node = Node(start, tuple(items))
-            if stack:
-                stack[-1][1].append(node)
-            else:
-                result = node
-        elif stack:
-            stack[-1][1].append(Node(token))
-        else:
-            raise GoalError(f"{where}: a goal is a parenthesised expression, got {token.text!r} at {_at(token)}")
-    if stack:
-        raise GoalError(f"{where}: '(' at {_at(stack[-1][0])} is never closed")
-    if result is None:
-        raise GoalError(f"{where}: the goal is empty")
-    return result
-
-
-def _at(token: Token) -> str:
-    return f"line {token.line}, column {token.column}"
 
 
 Binding = upm.Variable | upm.Object
@@ -110,10 +40,10 @@ class GoalTranslator:
 
     def translate(self, text: str) -> FNode:
         """The expression of goal ``text``."""
-        return self._expr(parse_sexpr(text, self.where), {})
+        return self._expr(parse(text, self.where), {})
 
     def _fail(self, node: Node, message: str) -> GoalError:
-        return GoalError(f"{self.where}: {message} at {_at(node.start)}")
+        return GoalError(f"{self.where}: {message} at {at(node.start)}")
 
     def _expr(self, node: Node, env: dict[str, Binding]) -> FNode:
         if not node.is_list or not node.items:

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import json
-import re
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
-from tampkit import resources
+from tampkit import resources, sexpr
 from tampkit.assembly import build_component
 from tampkit.components import ComponentContext, ComponentKind, GeometryOptimiser, PredicateModel
 from tampkit.errors import InputError
@@ -20,8 +19,6 @@ from tampkit.plugins import PluginHost
 
 PAPER_CUP_NAMES = ("cup", "cup2", "cup3", "cup4")
 """The paper's names for the cups (its Tables 1 and 2 say ``cup`` for the first)."""
-
-_LITERAL = re.compile(r"\(\s*not\s*\(([^()]*)\)\s*\)|\(([^()]*)\)")
 
 
 def paper_scene(scene_name: str, cups: int) -> Scene:
@@ -79,20 +76,27 @@ def components(cfg: DictConfig, scene: Scene) -> tuple[PredicateModel, GeometryO
 
 
 def parse_literals(text: str, where: str) -> tuple[Literal, ...]:
-    """The literals of a conjunction such as ``(and (above cup tray) (not (touching cup cup2)))``."""
-    body = text.strip()
-    if body.startswith("(and"):
-        body = body[len("(and") : -1]
-    literals = []
-    for match in _LITERAL.finditer(body):
-        negated, plain = match.groups()
-        try:
-            literals.append(Literal(Atom.parse(negated or plain), negated is None))
-        except ValueError as error:
-            raise InputError(f"{where}: {error}") from None
+    """The literals of an atom, a negated atom or a conjunction of them, such as
+    ``(and (above cup tray) (not (touching cup cup2)))``; :class:`InputError`
+    saying where for anything else."""
+    root = sexpr.parse(text, where)
+    assert root.items is not None
+    conjunction = bool(root.items) and not root.items[0].is_list and root.items[0].word == "and"
+    literals = tuple(_literal(node, where) for node in (root.items[1:] if conjunction else (root,)))
     if not literals:
         raise InputError(f"{where}: no literals in {text!r}")
-    return tuple(literals)
+    return literals
+
+
+def _literal(node: sexpr.Node, where: str) -> Literal:
+    """``(predicate arg ...)`` or ``(not (predicate arg ...))``."""
+    items = node.items or ()
+    negated = len(items) == 2 and not items[0].is_list and items[0].word == "not"
+    atom = items[1] if negated else node
+    words = atom.items or ()
+    if not atom.is_list or not words or any(w.is_list for w in words):
+        raise InputError(f"{where}: expected an atom or (not atom) at {sexpr.at(atom.start)}")
+    return Literal(Atom(words[0].word, tuple(w.word for w in words[1:])), not negated)
 
 
 def write_json(path: Path, data: Mapping[str, Any]) -> Path:
