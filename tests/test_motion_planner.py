@@ -32,6 +32,7 @@ from tampkit.components import ComponentContext, ComponentKind, MotionRequest, S
 from tampkit.errors import InputError
 from tampkit.model import GeometricState, Pose, PrimitiveKind, Scene, WorldObject
 from tampkit.results import RunStatus
+from tampkit.timing import Deadline
 
 sys.path.insert(0, str(Path(__file__).with_name("data")))
 from motion_plans import load, pick_and_place, saucer_plan, tray_plan
@@ -161,6 +162,13 @@ def test_no_path_in_time_is_reported() -> None:
     assert result.failure.details["planner_status"] in {"Timeout", "Approximate solution"}
 
 
+@pytest.mark.parametrize("seconds", [0.0, 0.02])
+def test_a_run_whose_time_runs_out_in_motion_is_a_timeout_not_a_missing_path(seconds: float) -> None:
+    scene, robot, plan = _walled()
+    result = _planner(scene, robot, time_limit=30.0).plan(MotionRequest(plan, Deadline.after(seconds)))
+    assert result.status is StageStatus.TIMEOUT and result.failure.reason == "timeout"
+
+
 @pytest.mark.parametrize("name", ["RRTConnect", "PRM", "KPIECE1"])
 def test_planners_by_name_find_a_path_around_a_wall(name: str) -> None:
     scene, robot, plan = _walled()
@@ -180,6 +188,14 @@ def test_justin_places_a_cup_on_the_tray() -> None:
     result = _planner(scene, robot).plan(MotionRequest(plan))
     assert result.status is StageStatus.OK, result.failure
     assert result.plan.steps[0].trajectory.joint_names[0] in ("left_arm1", "right_arm1")
+
+
+def test_side_grasps_alone_place_a_cup() -> None:
+    scene, robot = load("tray_a", overrides=["scene.cups=1"])
+    x, y, z = scene.initial["cup1"].position
+    plan = pick_and_place(scene, {"cup1": Pose((x - 0.1, y, z))}, support="table")
+    result = _planner(scene, robot, top_grasp_depths=[]).plan(MotionRequest(plan))
+    assert result.status is StageStatus.OK, result.failure  # without top grasps: a side grasp
 
 
 def test_state_poses_are_untouched(tray_result: Any) -> None:

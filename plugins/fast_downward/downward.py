@@ -222,7 +222,7 @@ class Workspace:
 
     def prepare(self, domain: str, problem: str) -> tuple[str, str]:
         """Write ``problem`` (and ``domain``, unless it is already there) and
-        clear the last call's plans; the two file names."""
+        clear the last call's plans and log; the two file names."""
         self.path.mkdir(exist_ok=True)
         name = self._domains.get(domain)
         if name is None or not (self.path / name).is_file():
@@ -230,8 +230,8 @@ class Workspace:
             name = f"domain{self._written}.pddl"  # a new name each time: no two domains share one
             (self.path / name).write_text(domain)
             self._domains[domain] = name
-        for stale in self.path.glob("sas_plan*"):
-            stale.unlink()
+        for stale in [*self.path.glob("sas_plan*"), self.path / "log.txt"]:
+            stale.unlink(missing_ok=True)
         (self.path / "problem.pddl").write_text(problem)
         return name, "problem.pddl"
 

@@ -144,6 +144,9 @@ class OmplMotionPlanner:
                     failure=_failure("timeout", f"the run's time ran out at step {index + 1}", step=index + 1),
                 )
             planned = self._step(plan, index, step, poses)
+            if isinstance(planned, Failure) and self._deadline.expired:  # it failed for want of time
+                message = f"the run's time ran out during step {index + 1} ({planned.message})"
+                return MotionResult(StageStatus.TIMEOUT, failure=_failure("timeout", message, step=index + 1))
             if isinstance(planned, Failure):
                 return MotionResult(StageStatus.FAILED, failure=planned)
             steps.append(planned)
@@ -199,7 +202,7 @@ class OmplMotionPlanner:
         # The deepest top grasps first, then the side grasps, then the shallower top grasps
         # (which keep the fingers above what the object is put into).
         depths = list(params.top_grasp_depths)
-        grasps = top_grasps(obj, yaws, depths[0])
+        grasps = top_grasps(obj, yaws, depths[0]) if depths else []
         if params.side_grasps:
             towards = pose_matrix(pose)[:3, 3] - self.robot.base.position
             local = pose_matrix(pose)[:3, :3].T @ towards
