@@ -457,6 +457,14 @@ def test_an_unknown_config_choice_is_one_line_with_the_choices(tmp_path, args, m
             ["simulator.params.cup_wall=0.02"],
             "simulator.params.cup_wall=0.02, nest_offset=0.027: cup1: a cup 0.1 m high",
         ),
+        (
+            ["simulator.params.settle_min_seconds=3"],
+            "simulator.params.settle_min_seconds=3.0 must not exceed settle_max_seconds=2.0",
+        ),
+        (
+            ["simulator.params.contact_distance=0.01"],
+            "simulator.params.contact_distance=0.01: must be under 0.005 m, the distance at which PhysX",
+        ),
     ],
     ids=[
         "ompl-steps",
@@ -471,6 +479,8 @@ def test_an_unknown_config_choice_is_one_line_with_the_choices(tmp_path, args, m
         "primitive-argument",
         "primitive-negative",
         "sapien-cup-design",
+        "sapien-settle",
+        "sapien-contact",
     ],
 )
 def test_a_component_parameter_out_of_range_is_one_line_naming_it(tmp_path, settings, message):

@@ -206,6 +206,23 @@ def test_a_urdf_that_does_not_parse_names_the_file(tmp_path: Path) -> None:
         load_robot_model(broken)
 
 
+@pytest.mark.parametrize(
+    ("limit", "message"),
+    [
+        ("lower='1' upper='-1' effort='1' velocity='1'", "'j' has its lower limit 1 above its upper -1"),
+        ("lower='-1' upper='1' effort='1' velocity='-2'", "'j' has the velocity limit -2; it must be positive"),
+    ],
+)
+def test_a_joint_limit_that_cannot_be_planned_with_is_named(tmp_path: Path, limit: str, message: str) -> None:
+    urdf = tmp_path / "limits.urdf"
+    urdf.write_text(
+        "<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='revolute'><parent link='a'/>"
+        f"<child link='b'/><axis xyz='0 0 1'/><limit {limit}/></joint></robot>"
+    )
+    with pytest.raises(InputError, match=message):
+        load_robot_model(urdf)
+
+
 def test_a_missing_mesh_names_the_file_and_link(tmp_path: Path) -> None:
     urdf = tmp_path / "meshy.urdf"
     urdf.write_text(

@@ -232,6 +232,10 @@ def _read_robot_model(urdf: Path) -> RobotModel:
         if joint.type == "continuous":
             lower, upper = -np.pi, np.pi
         velocity = float(limit.velocity) if limit is not None and limit.velocity else 1.0
+        if movable and not lower <= upper:
+            raise InputError(f"{urdf}: joint {joint.name!r} has its lower limit {lower:g} above its upper {upper:g}")
+        if not velocity > 0:
+            raise InputError(f"{urdf}: joint {joint.name!r} has the velocity limit {velocity:g}; it must be positive")
         mimic = (
             None
             if joint.mimic is None

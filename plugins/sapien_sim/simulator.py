@@ -14,7 +14,7 @@ from tampkit_plugins.sapien_sim.execution import Execution
 from tampkit_plugins.sapien_sim.geometry import object_parts
 from tampkit_plugins.sapien_sim.params import SapienParams
 from tampkit_plugins.sapien_sim.urdf import robot_model
-from tampkit_plugins.sapien_sim.world import build_world
+from tampkit_plugins.sapien_sim.world import CONTACT_OFFSET, build_world
 
 from tampkit.components import ComponentContext, SimulationRequest, SimulationResult, StageStatus
 from tampkit.errors import InputError
@@ -33,8 +33,18 @@ def checked_params(values: dict[str, object]) -> SapienParams:
         raise InputError(f"simulator.params.cup_walls={params.cup_walls}: a cup needs at least 6 walls")
     for field in dataclasses.fields(SapienParams):
         value = getattr(params, field.name)
-        if field.name != "grasp" and value <= 0:
+        if field.name != "grasp" and not value > 0:
             raise InputError(f"simulator.params.{field.name}={value}: must be positive")
+    if not params.settle_min_seconds <= params.settle_max_seconds:
+        raise InputError(
+            f"simulator.params.settle_min_seconds={params.settle_min_seconds} must not exceed"
+            f" settle_max_seconds={params.settle_max_seconds}"
+        )
+    if not params.contact_distance < CONTACT_OFFSET:
+        raise InputError(
+            f"simulator.params.contact_distance={params.contact_distance}: must be under {CONTACT_OFFSET} m,"
+            " the distance at which PhysX reports contacts"
+        )
     return params
 
 

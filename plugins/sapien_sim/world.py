@@ -18,6 +18,8 @@ from tampkit.robot import RobotSpec
 
 GROUND = "ground"
 """The name under which the floor appears in contacts."""
+CONTACT_OFFSET = 0.005
+"""Metres apart at which PhysX starts reporting contacts between shapes."""
 
 # SAPIEN's cylinders lie along x; this turns them upright.
 _X_TO_Z = sapien.Pose(q=[math.cos(math.pi / 4), 0.0, -math.sin(math.pi / 4), 0.0])
@@ -90,7 +92,7 @@ def _configure_physx(params: SapienParams) -> None:
         solver_position_iterations=params.solver_position_iterations,
         solver_velocity_iterations=params.solver_velocity_iterations,
     )
-    physx.set_shape_config(contact_offset=0.005, rest_offset=0.0)
+    physx.set_shape_config(contact_offset=CONTACT_OFFSET, rest_offset=0.0)
 
 
 def _add_parts(
