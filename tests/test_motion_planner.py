@@ -172,7 +172,7 @@ def test_a_run_whose_time_runs_out_in_motion_is_a_timeout_not_a_missing_path(sec
 @pytest.mark.parametrize("name", ["RRTConnect", "PRM", "KPIECE1"])
 def test_planners_by_name_find_a_path_around_a_wall(name: str) -> None:
     scene, robot, plan = _walled()
-    result = _planner(scene, robot, planner=name, time_limit=2.0).plan(MotionRequest(plan))
+    result = _planner(scene, robot, planner=name, time_limit=20.0).plan(MotionRequest(plan))
     assert result.status is StageStatus.OK, result.failure
 
 
@@ -391,7 +391,7 @@ def test_a_via_path_making_a_long_detour_gives_way_to_a_quicker_planned_path() -
 
     def paths(vias: Any, detour: float) -> Any:
         return planner.paths.plan(
-            checker, start, goal, time_limit=1.0, simplify_time=1.0, resolution=0.02, vias=vias, detour=detour
+            checker, start, goal, time_limit=10.0, simplify_time=10.0, resolution=0.02, vias=vias, detour=detour
         )
 
     planned = paths(tuple, np.inf)

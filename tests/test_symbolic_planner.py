@@ -383,8 +383,12 @@ def test_a_killed_worker_is_a_typed_failure_and_the_next_call_starts_a_new_one()
     servers = _children(process.pid)
     files = Path(_environment(process.pid)["TAMPKIT_FD_WORKSPACE"])
     assert files.is_dir()
-    threading.Timer(0.5, process.kill).start()
-    result = planner.plan(SymbolicPlanRequest(problem(40, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")))
+    killer = threading.Timer(0.5, process.kill)
+    killer.start()
+    try:
+        result = planner.plan(SymbolicPlanRequest(problem(40, f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})")))
+    finally:
+        killer.cancel()
     assert result.status is StageStatus.FAILED and result.failure is not None
     assert result.failure.reason == "planner_error"
     assert "ended (killed by SIGKILL)" in result.failure.message
@@ -429,9 +433,20 @@ print(pid, *open(f"/proc/{{pid}}/task/{{pid}}/children").read().split())
     assert run.returncode == 0, run.stderr
     pids = [int(p) for p in run.stdout.split()]
     assert len(pids) == 2  # the worker and its fork server
-    time.sleep(0.5)
+    deadline = time.monotonic() + 30.0
+    while _running(pids) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not _running(pids)
+
+
+def _running(pids: list[int]) -> list[int]:
+    """Those of ``pids`` that are neither gone nor zombies."""
+    running = []
     for pid in pids:
-        assert not Path(f"/proc/{pid}").exists() or "zombie" in Path(f"/proc/{pid}/status").read_text()
+        with contextlib.suppress(FileNotFoundError):
+            if "zombie" not in Path(f"/proc/{pid}/status").read_text():
+                running.append(pid)
+    return running
 
 
 def test_plans_and_their_states_agree_with_unified_plannings_validator(tmp_path: Path) -> None:
