@@ -12,20 +12,21 @@ from tampkit.errors import InputError
 from tampkit.loading import scene_from_config
 from tampkit.model import Scene
 from tampkit.resources import config_dir
-from tampkit.runner import choices
+from tampkit.runner import build_driver, choices
 
 GROUPS = ("robot", "scene", "domain", "planner", "predicates", "optimiser", "motion", "simulator")
 
 
 @pytest.mark.parametrize(("group", "option"), [(group, option) for group in GROUPS for option in choices(group)])
-def test_every_option_of_every_group_composes(group, option):
+def test_every_option_of_every_group_composes_and_builds(group, option):
     prefix = "+" if group in ("robot", "scene") else ""
     base = [o for o in ("+robot=kuka", "+scene=tray_a") if not o.startswith(f"+{group}=")]
     cfg = testing.compose([*base, f"{prefix}{group}={option}"])
     node = cfg[group]
     assert node is not None
+    driver = build_driver(cfg, testing.plugin_host(), None)  # every component built with its checked params
     if group in ("planner", "predicates", "optimiser", "motion", "simulator"):
-        assert isinstance(node.name, str) and node.name
+        assert driver.components.names[group] == node.name
 
 
 def test_robot_and_scene_are_not_in_the_defaults_so_plus_works():
