@@ -130,17 +130,22 @@ def test_nesting_makes_the_upper_cup_above_all_below(planner: FastDownwardPlanne
 
 
 @pytest.mark.parametrize(
-    "goal",
+    ("goal", "on_tray"),
     [
-        f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})",
-        "(and (forall (?x) (imply (cup ?x) (and (above ?x tray) (touching ?x tray)))) (forall (?x) (not (holds ?x))))",
-        "(and (exists (?c - cup) (above ?c tray)) (not (exists (?x - thing) (holds ?x))))",
+        (f"(and {NO_CUP_ON_TABLE} {HAND_EMPTY})", 2),
+        (
+            "(and (forall (?x) (imply (cup ?x) (and (above ?x tray) (touching ?x tray))))"
+            " (forall (?x) (not (holds ?x))))",
+            2,
+        ),
+        ("(and (exists (?c - cup) (above ?c tray)) (not (exists (?x - thing) (holds ?x))))", 1),
     ],
+    ids=["no-cup-on-the-table", "forall-cups-on-the-tray", "exists-a-cup-on-the-tray"],
 )
-def test_quantified_goals(planner: FastDownwardPlanner, goal: str) -> None:
-    plan = solve(planner, problem(2, goal))
-    assert "(handempty)" in final(plan)
-    assert any(f"(above cup{i} tray)" in final(plan) for i in (1, 2))
+def test_quantified_goals(planner: FastDownwardPlanner, goal: str, on_tray: int) -> None:
+    state = final(solve(planner, problem(2, goal)))
+    assert "(handempty)" in state
+    assert sum(f"(above cup{i} tray)" in state for i in (1, 2)) == on_tray  # forall: both; exists: the one it needs
 
 
 def test_every_cup_touching_the_tray_rules_out_nesting(planner: FastDownwardPlanner) -> None:
