@@ -127,3 +127,10 @@ def test_a_job_that_does_not_pickle_is_one_warning_and_the_worker_serves_the_nex
     assert lines == ["tampkit: warning: could not write the pictures: PicklingError: scripted"]
     testing.run(FAKE_OVERRIDES, plugins={"fake": fake_plugin}, output_dir=tmp_path / "next")
     assert (tmp_path / "next" / "pictures" / "final.png").exists() and capsys.readouterr().err == ""
+
+
+def test_a_run_that_fails_after_the_geometry_still_draws_its_last_plan(tmp_path, fresh_worker):
+    overrides = [*FAKE_OVERRIDES, "++motion.params.fail_first=100", "backtrack.geometric=0", "backtrack.symbolic=0"]
+    result = testing.run(overrides, plugins={"fake": fake_plugin}, output_dir=tmp_path)
+    assert result.status is RunStatus.NO_PLAN and result.geometric_plan is not None
+    assert (tmp_path / "pictures" / "final.png").exists() and (tmp_path / "plan.html").exists()
