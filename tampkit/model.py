@@ -16,12 +16,15 @@ Conventions, fixed for the whole framework:
 from __future__ import annotations
 
 import math
+import re
 import traceback
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field, fields, replace
 from enum import StrEnum
 from types import MappingProxyType
 from typing import Any
+
+_PDDL_NAME = re.compile(r"[a-z][a-z0-9_-]*")
 
 Vector3 = tuple[float, float, float]
 Quaternion = tuple[float, float, float, float]
@@ -92,6 +95,12 @@ class WorldObject:
     properties: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
+        for key in ("name", "type"):
+            if not _PDDL_NAME.fullmatch(getattr(self, key)):
+                raise ValueError(
+                    f"{key} {getattr(self, key)!r}: must be a lower-case PDDL name"
+                    " (letters, digits, '-' and '_', starting with a letter)"
+                )
         size = tuple(float(v) for v in self.size)
         if len(size) != 3 or not all(math.isfinite(v) and v > 0 for v in size):
             raise ValueError(f"object {self.name!r}: size must be three positive lengths, got {self.size}")

@@ -499,8 +499,9 @@ def test_a_component_parameter_out_of_range_is_one_line_naming_it(tmp_path, sett
         (("size: [0.40, 0.30, 0.02]", "size: big"), "in scene/mine: scene.objects.tray.size: must be a list"),
         (("name: tray_a\n", ""), "scene.name: missing (docs/scenes.md lists a scene's keys)"),
         (("goal: ", "# goal: "), "scene.goal: missing (docs/scenes.md lists a scene's keys)"),
+        (("  cup1:", "  Cup1:"), "scene.objects.Cup1: name 'Cup1': must be a lower-case PDDL name"),
     ],
-    ids=["bool", "list", "no-name", "no-goal"],
+    ids=["bool", "list", "no-name", "no-goal", "upper-case-name"],
 )
 def test_a_wrong_or_missing_value_in_a_user_scene_is_one_line_naming_its_key(tmp_path, change, message):
     old, new = change
