@@ -92,6 +92,17 @@ def test_a_friction_grasp_and_an_attached_grasp_both_carry_the_cup() -> None:
         assert result.status is StageStatus.OK, (grasp, result.failure)
 
 
+def test_a_grasp_that_closes_on_nothing_fails_as_missed() -> None:
+    scene, robot = sim_plans.tray_scene(cups=1), sim_plans.robot()
+    plan = sim_plans.plan(scene, robot, [ON_TRAY])
+    x, y, z = scene.initial["cup1"].position
+    moved = scene.initial.with_poses({"cup1": Pose((x, y - 0.12, z))})
+    elsewhere = dataclasses.replace(plan, initial=moved)
+    result = simulator(dataclasses.replace(scene, initial=moved), robot).simulate(SimulationRequest(elsewhere))
+    assert result.status is StageStatus.FAILED and result.failure.reason == "grasp_missed"
+    assert result.failure.details["step"] == 1 and result.failure.details["object"] == "cup1"
+
+
 def test_a_cup_released_half_off_the_tray_edge_tips_and_fails() -> None:
     scene, robot = sim_plans.tray_scene(cups=1), sim_plans.robot()
     plan = sim_plans.plan(scene, robot, [HALF_OFF])

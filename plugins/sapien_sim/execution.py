@@ -166,6 +166,8 @@ class Execution:
             failure = self._advance(self.params.gripper_seconds, rules)
             if failure is not None:
                 return failure
+        if not self.watch.touching(name) & self.robot_links:
+            return self._fail("grasp_missed", f"{self.action}: the gripper closed without touching {name}", object=name)
         body = self.world.bodies[name]
         if self.params.grasp == "attach":
             in_tool = self.control.attach(arm, body)
