@@ -89,24 +89,24 @@ class Limits:
 
 
 class _StageCrash(Exception):
-    def __init__(self, stage: Stage, error: BaseException) -> None:
-        super().__init__(str(error))
-        self.stage = stage
-        self.error = error
+    """A component call raised; ``failure`` is what that means for the run."""
+
+    def __init__(self, failure: Failure) -> None:
+        super().__init__(failure.message)
+        self.failure = failure
 
 
 _Result = TypeVar("_Result")
 
 
-def _crash_failure(crash: _StageCrash) -> Failure:
+def _crash_failure(stage: Stage, error: Exception) -> Failure:
     """The failure for a component call that raised: bad input the component
     could only find out when called (a planner that checks its domain in a
     worker process) is a setup failure naming the culprit; anything else is a
     crash of the stage, with its traceback."""
-    error = crash.error
     if isinstance(error, InputError):
-        return Failure(Stage.SETUP, BAD_INPUT, str(error), {"stage": crash.stage.value})
-    return Failure.of_exception(crash.stage, error)
+        return Failure(Stage.SETUP, BAD_INPUT, str(error), {"stage": stage.value})
+    return Failure.of_exception(stage, error)
 
 
 def static_facts(scene: Scene, domain: DomainSpec) -> SymbolicState:
@@ -169,7 +169,7 @@ class Driver:
         try:
             status = self._solve(deadline)
         except _StageCrash as crash:
-            self._failures.append(_crash_failure(crash))
+            self._failures.append(crash.failure)
             status = RunStatus.ERROR
         times = StageTimes(
             classify=self._clock.seconds(Stage.CLASSIFY),
@@ -341,13 +341,18 @@ class Driver:
     # --- bookkeeping ---------------------------------------------------------------
 
     def _stage(self, stage: Stage, call: Callable[[], _Result]) -> _Result:
-        """Run one stage call, timed and reported; an exception becomes a crash."""
+        """Run one stage call, timed and reported; an exception becomes a crash
+        (reported as the stage failed, with the crash's failure)."""
         started = time.perf_counter()
         try:
             with self._clock.measure(stage):
                 result = call()
         except Exception as error:
-            raise _StageCrash(stage, error) from error
+            crash = _crash_failure(stage, error)
+            self.observers.on_stage_end(
+                StageReport(stage, StageStatus.FAILED, time.perf_counter() - started, self._attempt, crash)
+            )
+            raise _StageCrash(crash) from error
         status = getattr(result, "status", StageStatus.OK)
         failure = getattr(result, "failure", None)
         report = StageReport(stage, status, time.perf_counter() - started, self._attempt, failure)

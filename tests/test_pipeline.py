@@ -198,6 +198,21 @@ def test_a_crashing_component_gives_an_error_result_with_its_traceback(tmp_path)
     assert json.loads((tmp_path / "result.json").read_text())["status"] == "error"
 
 
+def test_observers_hear_a_crashed_stage_end_as_failed_with_its_failure():
+    ends = []
+
+    class Recorder:
+        @hookimpl
+        def tampkit_on_stage_end(self, report):
+            ends.append(report)
+
+    result = testing.run(
+        [*FAKE_OVERRIDES, "++motion.params.crash=true"], plugins={"fake": fake_plugin, "recorder": Recorder()}
+    )
+    assert result.status is RunStatus.ERROR
+    assert (ends[-1].stage, ends[-1].status, ends[-1].failure) == (Stage.MOTION, StageStatus.FAILED, result.reason)
+
+
 def test_bad_input_found_by_a_component_call_is_a_setup_failure(tmp_path):
     result = run("++motion.params.bad_input=true", tmp_path=tmp_path)
     assert result.status is RunStatus.ERROR
