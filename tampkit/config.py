@@ -63,14 +63,15 @@ class ArmConfig:
 @dataclass
 class RobotConfig:
     """A robot: the URDF (a path, or relative to the bundled ``robots/``),
-    where its base stands, its arms, and which arm to use (``auto``: choose
-    per object)."""
+    where its base stands, its arms, which arm to use (``auto``: choose
+    per object), and where the joints no arm moves (a torso) stand."""
 
     name: str = MISSING
     urdf: str = MISSING
     base: PoseConfig = field(default_factory=PoseConfig)
     arms: dict[str, ArmConfig] = field(default_factory=dict)
     arm: str = "auto"
+    posture: dict[str, float] = field(default_factory=dict)
 
 
 @dataclass

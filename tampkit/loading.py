@@ -123,7 +123,7 @@ def robot_from_config(node: Mapping[str, Any]) -> RobotSpec:
     except ValueError as error:
         raise InputError(f"robot {name!r}: {error}") from error
     try:
-        return RobotSpec(name, urdf, base, arms, node["arm"])
+        return RobotSpec(name, urdf, base, arms, node["arm"], node["posture"])
     except ValueError as error:  # its message names the robot
         raise InputError(str(error)) from error
 

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 
-from tampkit.model import Pose
+from tampkit.model import Pose, _frozen_mapping, _reduce_with_dicts
 
 
 @dataclass(frozen=True)
@@ -34,7 +35,9 @@ class RobotSpec:
     """A robot: its URDF file, where its base stands, and its arms.
 
     ``active_arm`` names the arm to use, or is ``"auto"`` to let the motion
-    planner choose per object.
+    planner choose per object. ``posture`` holds the joints that no arm moves
+    (a torso) where the motion planner and the simulator both keep them; a
+    joint it leaves out stands at 0, clipped to its limits.
     """
 
     name: str
@@ -42,6 +45,7 @@ class RobotSpec:
     base: Pose
     arms: tuple[ArmSpec, ...]
     active_arm: str = "auto"
+    posture: Mapping[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         names = [a.name for a in self.arms]
@@ -49,6 +53,12 @@ class RobotSpec:
             raise ValueError(f"robot {self.name!r} has no arm")
         if self.active_arm != "auto" and self.active_arm not in names:
             raise ValueError(f"robot {self.name!r}: active_arm {self.active_arm!r} is not one of {names}")
+        moved = sorted(set(self.posture) & {j for a in self.arms for j in (*a.joints, *a.gripper_joints)})
+        if moved:
+            raise ValueError(f"robot {self.name!r}: posture names {moved}, which an arm moves")
+        object.__setattr__(self, "posture", _frozen_mapping({k: float(v) for k, v in self.posture.items()}))
+
+    __reduce__ = _reduce_with_dicts
 
     def arm(self, name: str) -> ArmSpec:
         """The arm called ``name``; raises ``KeyError`` if the robot has none."""

@@ -452,6 +452,8 @@ def test_an_unknown_config_choice_is_one_line_with_the_choices(tmp_path, args, m
         ),
         (["optimiser.params.mask_scale=nan"], "optimiser.params: mask_scale=nan: must be a finite number"),
         (["domain.primitives.move.object_arg=5"], "domain.primitives.move.object_arg=5: move has 2 parameters"),
+        (["+robot.posture.a1=0.1"], "robot 'kuka': posture names ['a1'], which an arm moves"),
+        (["+robot.posture.waist=0.1"], "robot config 'kuka', posture: 'waist' is not a movable joint of"),
         (["domain.primitives.stack.object_arg=-1"], "domain.primitives.stack.object_arg=-1: must be 0 or more"),
         (
             ["simulator.params.cup_wall=0.02"],
@@ -477,6 +479,8 @@ def test_an_unknown_config_choice_is_one_line_with_the_choices(tmp_path, args, m
         "bfgs-weight",
         "bfgs-nan",
         "primitive-argument",
+        "posture-arm-joint",
+        "posture-unknown-joint",
         "primitive-negative",
         "sapien-cup-design",
         "sapien-settle",

@@ -5,7 +5,7 @@ loads as an articulation that stands where the planner's kinematics puts it
 
 from __future__ import annotations
 
-from dataclasses import asdict
+from dataclasses import asdict, replace
 
 import numpy as np
 import pytest
@@ -82,8 +82,10 @@ def test_justin_loads_with_both_arms_and_grippers() -> None:
     assert {arm.name for arm in simulator.robot.arms} == {"left", "right"}
 
 
-def test_simulated_justin_puts_its_hands_where_the_planner_computes_them() -> None:
+@pytest.mark.parametrize("posture", [{}, {"torso1": 0.3, "torso2": -0.2}], ids=["rest", "turned-torso"])
+def test_simulated_justin_puts_its_hands_where_the_planner_computes_them(posture: dict[str, float]) -> None:
     scene, robot = motion_plans.load("tray_a", "justin", ["scene.cups=1"])
+    robot = replace(robot, posture=posture)
     planner = build_motion_planner(ComponentContext(asdict(OmplParams()), scene, robot, seed=0))
     world = build_world(scene, robot, SapienParams())
     control = ArmControl(world.robot, robot, SapienParams())

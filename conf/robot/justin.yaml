@@ -2,7 +2,8 @@
 # `arm: auto` lets the motion planner choose the arm per object (nearest shoulder first, the other
 # arm when the nearer one cannot grasp and place it).
 #
-# Posture: the torso stays at its URDF rest, the working posture of robots/justin/justin.urdf
+# Posture: the torso stays at its URDF rest (`posture: {torso1: 0.3}` holds a joint elsewhere, for the
+# motion planner and the simulator alike), the working posture of robots/justin/justin.urdf
 # (torso2 = 0.15, torso3 = 0.25, torso4 = -0.40 rad: lower torso leaning 0.15 rad towards the
 # table, upper torso 0.40 rad, chest upright; shoulders 1.46 m above the floor). The base stands
 # square to the table, centred on the tray, its front 1 cm from the table's edge (x = -0.35); the

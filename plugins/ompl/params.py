@@ -61,8 +61,8 @@ class OmplParams:
     with the tool at most ``straight_speed`` m/s (a fast hand that stops beside
     a cup overshoots into it); opening or closing the gripper takes
     ``gripper_time`` seconds.
-    ``fixed_joints`` sets joints that are never planned (a torso), which
-    otherwise rest at 0 clipped to their limits. Every motion keeps
+    Joints no arm moves (a torso) stand where the robot config's ``posture``
+    puts them. Every motion keeps
     ``clearance`` metres from the obstacles, fixed or movable, that it does
     not handle (the simulator counts a touch within a millimetre) wherever it
     can: a grasp is chosen first among those whose approach, lifts, lowerings
@@ -102,7 +102,6 @@ class OmplParams:
     transit_velocity_scale: float = 0.5
     straight_speed: float = 0.5
     gripper_time: float = 0.5
-    fixed_joints: dict[str, float] = field(default_factory=dict)
     clearance: float = 0.01
     nest_clearance: float = 0.005
     nest_alignment: float = 0.01

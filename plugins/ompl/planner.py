@@ -98,15 +98,12 @@ class OmplMotionPlanner:
         self.robot = context.robot
         self.model = load_robot_model(self.robot.urdf)
         check_robot_spec(self.model, self.robot, f"robot config {self.robot.name!r}")
-        unknown = sorted(set(self.params.fixed_joints) - set(self.model.joints))
-        if unknown:
-            raise InputError(f"motion.params.fixed_joints: {unknown} are not joints of {self.robot.urdf}")
         base = pose_matrix(self.robot.base)
         self.arms = []
         for spec in self.robot.arms:
             others = [other for other in self.robot.arms if other is not spec]
             fixed = {j: v for other in others for j, v in zip(other.joints, other.home, strict=True)}
-            self.arms.append(Arm.of(self.model, spec, base, {**fixed, **self.params.fixed_joints}))
+            self.arms.append(Arm.of(self.model, spec, base, {**fixed, **self.robot.posture}))
         self._check_base()
         _seed_ompl(context.seed)
         self.rng = np.random.default_rng(context.seed)

@@ -280,6 +280,14 @@ def _read_robot_model(urdf: Path) -> RobotModel:
 def check_robot_spec(model: RobotModel, spec: RobotSpec, config_name: str) -> None:
     """Every joint and link the robot config names must exist in the URDF."""
     joints = model.joints
+    for joint, value in spec.posture.items():
+        where = f"{config_name}, posture"
+        if joint not in joints or joints[joint].type not in MOVABLE_JOINT_TYPES:
+            raise InputError(f"{where}: {joint!r} is not a movable joint of {model.urdf}")
+        if not joints[joint].lower - 1e-9 <= value <= joints[joint].upper + 1e-9:
+            raise InputError(
+                f"{where}: {joint}={value:g} is outside its limits [{joints[joint].lower:g}, {joints[joint].upper:g}]"
+            )
     for arm in spec.arms:
         where = f"{config_name}: robot {spec.name!r}, arm {arm.name!r}"
         for joint in (*arm.joints, *arm.gripper_joints):

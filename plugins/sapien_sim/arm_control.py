@@ -156,9 +156,13 @@ def check_robot(model: RobotModel, spec: RobotSpec) -> None:
 
 def rest_positions(model: RobotModel, spec: RobotSpec, given: Mapping[str, float]) -> dict[str, float]:
     """Every moving joint's start: each arm joint at ``given`` (home where not
-    given), grippers open, every other joint (a torso, say) at ``given`` or 0
-    within its limits, and every coupled joint where its ``<mimic>`` puts it."""
-    positions = {name: given.get(name, float(np.clip(0.0, low, high))) for name, (low, high) in model.limits.items()}
+    given), grippers open, every other joint (a torso, say) at ``given``, else
+    where the robot's posture holds it, else at 0 within its limits, and every
+    coupled joint where its ``<mimic>`` puts it."""
+    positions = {
+        name: given.get(name, spec.posture.get(name, float(np.clip(0.0, low, high))))
+        for name, (low, high) in model.limits.items()
+    }
     for arm in spec.arms:
         for name, home in zip(arm.joints, arm.home, strict=True):
             positions[name] = given.get(name, home)
