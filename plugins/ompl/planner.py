@@ -208,8 +208,8 @@ class OmplMotionPlanner:
             grasps += side_grasps(obj, azimuths, params.side_grasp_height)
         for depth in depths[1:]:
             grasps += top_grasps(obj, yaws, depth)
-        opening = abs(arm.spec.gripper_open - arm.spec.gripper_closed)
-        return [g for g in grasps if g.width < opening]
+        widest = max(arm.spec.gripper_open, arm.spec.gripper_closed)  # from the centre line, as in Arm.holding
+        return [g for g in grasps if g.width < widest]
 
     def _seeds(self, arm: Arm, reference: FloatArray) -> FloatArray:
         extra = max(0, self.params.ik_seeds - 2)
