@@ -356,6 +356,7 @@ def _command() -> None:
     apply_overrides_as_tampkit_does()
     report = hydra_utils.run_and_report
     hydra_utils.run_and_report = _reporting_config_errors_in_one_line(getattr(report, "__wrapped__", report))  # type: ignore[assignment]
+    _exit_codes.clear()  # a process may run several commands (tests do)
     try:
         hydra.main(version_base=None, config_path="pkg://tampkit_conf", config_name="tampkit")(_app)()
     except SystemExit as stop:

@@ -24,9 +24,9 @@ def resolve(path: str, bundle: Path) -> Path:
     directory), else relative to ``bundle``. Raises ``FileNotFoundError``
     naming both places when neither has it."""
     given = Path(path).expanduser()
-    if given.exists():
+    if given.is_file():
         return given.resolve()
     bundled = bundle / path
-    if bundled.exists():
+    if bundled.is_file():
         return bundled
     raise FileNotFoundError(f"{path!r} is neither a file here nor in {bundle}")
