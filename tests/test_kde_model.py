@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -133,6 +134,25 @@ def test_bad_datasets_are_rejected_naming_file_and_line(tmp_path: Path, content:
     path.write_text("\n".join([header, *rows]) + "\n")
     with pytest.raises(InputError, match=f"{path}.*{message}" if "line" in message else message):
         load_dataset(path, 17)
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (lambda h: h.replace("size_a_x", "size_ax", 1), "'size_ax' in column 1, where 'size_a_x' belongs"),
+        (lambda h: "\ufeff" + h, "in column 1, where 'size_a_x' belongs"),
+        (lambda h: h.rsplit(",", 1)[0], "17 columns, without 'label' and those after it"),
+        (lambda h: h + ",extra", "19 columns, 'extra' and those after it extra"),
+    ],
+    ids=["misspelt", "byte-order-mark", "short", "long"],
+)
+def test_a_bad_header_names_the_first_column_that_differs(tmp_path: Path, change: Any, message: str) -> None:
+    lines = (DATA_DIR / "touching.csv").read_text().splitlines()
+    path = tmp_path / "header.csv"
+    path.write_text("\n".join([change(lines[0]), *lines[1:3]]) + "\n", encoding="utf-8")
+    with pytest.raises(InputError, match="line 1") as error:
+        load_dataset(path, 17)
+    assert message in str(error.value)
 
 
 def test_figure_4_states_are_classified_as_in_table_1(model: PredicateModel) -> None:

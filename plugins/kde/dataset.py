@@ -93,10 +93,11 @@ def _load(path: Path, mtime_ns: int, size: int, dimension: int) -> LabelledDatas
                 values = None
     except OSError as error:
         raise InputError(f"dataset {path}: {error.strerror or error}") from error
-    if [c.strip() for c in header] != list(expected):
+    found = [c.strip() for c in header]
+    if found != list(expected):
         raise InputError(
             f"dataset {path}: line 1: expected the header {','.join(expected)} ({len(expected)} columns), "
-            f"found {len(header)} columns"
+            f"found {_header_difference(found, expected)}"
         )
     if values is not None and values.size == 0:
         values = np.empty((0, len(expected)))
@@ -113,6 +114,16 @@ def _load(path: Path, mtime_ns: int, size: int, dimension: int) -> LabelledDatas
     for array in (dataset.positives, dataset.negatives):
         array.setflags(write=False)
     return dataset
+
+
+def _header_difference(found: list[str], expected: tuple[str, ...]) -> str:
+    """Where a header first differs from the expected one, for a message."""
+    for column, (seen, wanted) in enumerate(zip(found, expected, strict=False), start=1):
+        if seen != wanted:
+            return f"{seen!r} in column {column}, where {wanted!r} belongs"
+    if len(found) < len(expected):
+        return f"{len(found)} columns, without {expected[len(found)]!r} and those after it"
+    return f"{len(found)} columns, {found[len(expected)]!r} and those after it extra"
 
 
 def _well_formed(values: FloatArray) -> bool:
