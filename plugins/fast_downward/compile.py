@@ -3,11 +3,11 @@
 Fast Downward has no way to forbid plans, so the domain gets a check phase:
 after the domain's actions comes ``tampkit_finish`` (no domain action may
 follow it), and then each pattern needs a witness that the final state is
-outside it: one of its atoms is false, one of its negated atoms is true, or
-an object's moved status differs from the pattern's.
+outside it: one of its atoms is false, or an object's moved status differs
+from the pattern's.
 
-The witness actions are lifted, one per predicate and polarity and one per
-root type of placed objects and moved status, with the pattern as a
+The witness actions are lifted, one per predicate and one per root type of
+placed objects and moved status, with the pattern as a
 parameter; what each pattern lists is a static fact of the problem, such as
 ``(tampkit_if_absent_above tampkit_p0 cup1 tray)``. So the domain does not
 depend on the patterns and is written once, the translator grounds only the
@@ -80,7 +80,6 @@ def constrained(domain: Problem, placements: Placements) -> Problem:
     for fluent in domain.fluents:
         types = [p.type for p in fluent.signature]
         witness(f"absent_{fluent.name}", types, lambda args, f=fluent: em.Not(f(*args)))
-        witness(f"present_{fluent.name}", types, lambda args, f=fluent: f(*args))
     for root, flag in moved.items():
         witness(f"unmoved_{root.name}", [root], lambda args, f=flag: em.Not(f(*args)))
         witness(f"moved_{root.name}", [root], lambda args, f=flag: f(*args))
@@ -108,7 +107,6 @@ def check_phase(patterns: Sequence[Pattern], placeable: Mapping[str, str]) -> Ch
         name = f"{PREFIX}p{index}"
         objects[name] = PATTERN
         facts += [(f"{PREFIX}if_absent_{a.predicate}", name, *a.args) for a in sorted(pattern.positive)]
-        facts += [(f"{PREFIX}if_present_{a.predicate}", name, *a.args) for a in sorted(pattern.negative)]
         if pattern.moved is not None:
             for obj, root in sorted(placeable.items()):
                 status = "unmoved" if obj in pattern.moved else "moved"

@@ -35,21 +35,15 @@ MOVABLE = "movable"
 
 @dataclass(frozen=True)
 class Pattern:
-    """A final situation a plan must avoid: all of ``positive`` true, all of
-    ``negative`` false and, unless ``moved`` is ``None``, exactly ``moved``
-    moved."""
+    """A final situation a plan must avoid: all of ``positive`` true and,
+    unless ``moved`` is ``None``, exactly ``moved`` moved."""
 
     positive: frozenset[Atom]
-    negative: frozenset[Atom] = frozenset()
     moved: frozenset[str] | None = None
 
     def matches(self, final: SymbolicState, moved: frozenset[str]) -> bool:
         """Whether a plan ending in ``final`` after moving ``moved`` falls in the pattern."""
-        return (
-            self.positive <= final.atoms
-            and self.negative.isdisjoint(final.atoms)
-            and (self.moved is None or self.moved == moved)
-        )
+        return self.positive <= final.atoms and (self.moved is None or self.moved == moved)
 
 
 @dataclass(frozen=True)

@@ -200,7 +200,6 @@ class UnifiedPlanner(ABC, Generic[ParamsT]):
 def _admitted(found: Frame, pattern: Pattern) -> Pattern | None:
     """``pattern`` without atoms the domain lacks; ``None`` if nothing is left to witness."""
     positive = frozenset(a for a in pattern.positive if found.admits(a))
-    negative = frozenset(a for a in pattern.negative if found.admits(a))
-    if not positive and not negative and pattern.moved is None:
+    if not positive and pattern.moved is None:
         return None
-    return Pattern(positive, negative, pattern.moved)
+    return Pattern(positive, pattern.moved)
