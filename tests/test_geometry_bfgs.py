@@ -17,6 +17,7 @@ from tampkit import resources, testing
 from tampkit.components import ComponentContext, GeometryRequest, PredicateModel, StageStatus
 from tampkit.model import Atom, GeometricState, Literal
 from tampkit.results import RunStatus
+from tampkit.timing import Deadline
 
 
 @pytest.fixture(scope="module")
@@ -74,6 +75,13 @@ def test_unsatisfiable_requests_end_as_no_geometry(model: PredicateModel, litera
     result = BfgsOptimiser(BfgsParams()).solve(request)
     assert result.status is StageStatus.FAILED and result.failure is not None
     assert result.failure.reason == "no_geometry" and result.failure.details["reason"] == reason
+
+
+def test_a_request_whose_deadline_has_passed_is_a_timeout(model: PredicateModel) -> None:
+    request = _request(model, "(above cup tray) (touching cup tray)", 1, deadline=Deadline.after(0))
+    result = BfgsOptimiser(BfgsParams()).solve(request)
+    assert result.status is StageStatus.TIMEOUT and result.failure is not None
+    assert result.failure.reason == "timeout"
 
 
 def test_a_goal_the_model_cannot_meet_fails_after_the_restart_budget(model: PredicateModel) -> None:
