@@ -103,6 +103,17 @@ def test_a_grasp_that_closes_on_nothing_fails_as_missed() -> None:
     assert result.failure.details["step"] == 1 and result.failure.details["object"] == "cup1"
 
 
+def test_a_cup_that_ends_away_from_its_planned_pose_fails_as_a_deviation() -> None:
+    scene, robot = sim_plans.tray_scene(cups=1), sim_plans.robot()
+    plan = sim_plans.plan(scene, robot, [ON_TRAY])
+    last = plan.steps[-1]
+    x, y, z = last.state["cup1"].position
+    claimed = dataclasses.replace(last, state=last.state.with_poses({"cup1": Pose((x + 0.05, y, z))}))
+    result = simulator(scene, robot).simulate(SimulationRequest(plan.with_steps([*plan.steps[:-1], claimed])))
+    assert result.status is StageStatus.FAILED and result.failure.reason == "pose_deviation"
+    assert result.failure.details["step"] == 3 and 0.04 < result.failure.details["error"] < 0.06
+
+
 def test_a_cup_released_half_off_the_tray_edge_tips_and_fails() -> None:
     scene, robot = sim_plans.tray_scene(cups=1), sim_plans.robot()
     plan = sim_plans.plan(scene, robot, [HALF_OFF])
