@@ -39,6 +39,14 @@ def assert_clean_error(run: subprocess.CompletedProcess[str], code: int, *needle
         assert needle in run.stderr
 
 
+def test_plugins_that_fail_to_load_are_one_line_for_the_plugins_listing_and_for_a_run(tmp_path):
+    env = {**os.environ, "TAMPKIT_PLUGIN_MODULES": "tampkit_plugins.kde"}
+    for args in (["--plugins"], ["+robot=kuka", "+scene=tray_a"]):
+        run = subprocess.run([*TAMPKIT, *args], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
+        assert_clean_error(run, 2, "TAMPKIT_PLUGIN_MODULES: plugin 'tampkit_plugins.kde' is loaded already, as 'kde'")
+        assert run.stderr.count("\n") == 1, run.stderr
+
+
 def test_without_robot_lists_the_robots(tmp_path):
     run = tampkit(cwd=tmp_path)
     assert_clean_error(run, 2, "no robot selected", "+robot=NAME", "justin", "kuka")
