@@ -12,11 +12,11 @@ import math
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pytest
 import yourdfpy
+from data.motion_plans import load
 from tampkit_plugins.ompl.arm import Arm
 from tampkit_plugins.ompl.collision import CollisionChecker, scene_obstacles
 from tampkit_plugins.ompl.grasps import top_grasps
@@ -24,9 +24,6 @@ from tampkit_plugins.ompl.robot_model import load_robot_model
 from tampkit_plugins.ompl.transforms import pose_matrix
 
 from tampkit.model import Pose
-
-sys.path.insert(0, str(Path(__file__).with_name("data")))
-from motion_plans import load
 
 ARM_LIMITS = {
     1: (-2.967, 2.967),

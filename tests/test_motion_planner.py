@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import itertools
-import sys
 from dataclasses import asdict, replace
-from pathlib import Path
 from typing import Any
 
 import fcl
 import numpy as np
 import pytest
+from data.motion_plans import load, pick_and_place, saucer_plan, tray_plan
 from tampkit_plugins.ompl import build
 from tampkit_plugins.ompl.collision import (
     CollisionChecker,
@@ -33,9 +32,6 @@ from tampkit.errors import InputError
 from tampkit.model import GeometricState, Pose, PrimitiveKind, Scene, WorldObject
 from tampkit.results import RunStatus
 from tampkit.timing import Deadline
-
-sys.path.insert(0, str(Path(__file__).with_name("data")))
-from motion_plans import load, pick_and_place, saucer_plan, tray_plan
 
 
 def _planner(scene: Scene, robot: Any, **params: Any) -> Any:

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yourdfpy
+from data.motion_plans import TRAY_TOP, load
 from tampkit_plugins.ompl.analytic_ik import analytic_solver
 from tampkit_plugins.ompl.collision import CollisionChecker, scene_obstacles
 from tampkit_plugins.ompl.grasps import top_grasps
@@ -19,13 +19,9 @@ from tampkit_plugins.ompl.planner import OmplMotionPlanner
 from tampkit_plugins.ompl.robot_model import check_robot_spec, load_robot_model
 from tampkit_plugins.ompl.transforms import matrix_pose, pose_matrix
 
+from tampkit.components import ComponentContext
 from tampkit.errors import InputError
 from tampkit.model import Pose
-
-sys.path.insert(0, str(Path(__file__).with_name("data")))
-from motion_plans import TRAY_TOP, load
-
-from tampkit.components import ComponentContext
 
 
 def _arm(robot: str = "kuka", arm: int = 0) -> tuple[ArmKinematics, object]:
