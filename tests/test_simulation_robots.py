@@ -75,6 +75,18 @@ def test_merging_the_links_of_fixed_joints_keeps_the_arm_s_dynamics(tmp_path) ->
     assert np.allclose(ends[0], ends[1], atol=1e-5)
 
 
+@pytest.mark.parametrize("name", ["kuka", "justin"])
+def test_only_the_hand_may_touch_the_cup_it_grasps_or_lets_go(name: str) -> None:
+    scene, robot = motion_plans.load("tray_a", name, ["scene.cups=1"])
+    world = build_world(scene, robot, SapienParams())
+    control = ArmControl(world.robot, robot, SapienParams())
+    for arm in robot.arms:
+        hand = control.hand_links(arm)
+        assert f"{name}/{arm.tool_link}" in hand and len(hand) == 5  # last link, gripper base, fingers, tool
+        assert not {link for other in robot.arms if other is not arm for link in control.hand_links(other)} & hand
+        assert len(world.robot_names - hand) > 5  # the arm's other links and the mount may not
+
+
 def test_justin_loads_with_both_arms_and_grippers() -> None:
     config = compose(["+robot=justin", "+scene=tray_a"])
     robot = robot_from_config(config.robot)

@@ -225,6 +225,18 @@ class ArmControl:
         """The names among ``names`` that are no moving joint of the robot."""
         return [n for n in names if n not in self._joints]
 
+    def hand_links(self, arm: ArmSpec) -> frozenset[str]:
+        """The contact names of the arm's hand: the link its last joint moves and every
+        link below it (fingers, tool frames, whatever the URDF fixes to them)."""
+        joint = self.articulation.find_joint_by_name(arm.joints[-1])
+        hand = {joint.child_link.name}
+        below = dict(self.robot.parents)
+        while True:
+            found = {link for link, parent in below.items() if parent in hand} - hand
+            if not found:
+                return frozenset(f"{self.spec.name}/{link}" for link in hand)
+            hand |= found
+
     def arm_for(self, names: tuple[str, ...]) -> ArmSpec | None:
         """The arm whose joints a trajectory over ``names`` moves (all of them), if any."""
         given = set(names)

@@ -157,7 +157,7 @@ class Execution:
             return self._fail(
                 "bad_trajectory", f"the trajectory of {self.action} moves no whole arm", joints=list(profile.names)
             )
-        rules = self._robot_may_touch(name)
+        rules = self._hand_may_touch(name, arm)
         failure = self._follow(profile, rules)
         if failure is not None:
             return failure
@@ -210,7 +210,7 @@ class Execution:
             body.wake_up()
             return self._settle(_NO_CONTACTS)
         self.control.detach()
-        rules = self._robot_may_touch(name)
+        rules = self._hand_may_touch(name, arm)
         profile = TrajectoryProfile(step.trajectory)
         if not self._drives_gripper(profile, arm):
             self.control.set_gripper(arm, closed=False)
@@ -225,6 +225,11 @@ class Execution:
 
     def _robot_may_touch(self, name: str) -> ContactRules:
         return ContactRules(None, frozenset(frozenset((link, name)) for link in self.robot_links))
+
+    def _hand_may_touch(self, name: str, arm: ArmSpec) -> ContactRules:
+        """While the hand grasps or lets go of ``name``: only the hand may touch it."""
+        assert self.control is not None
+        return ContactRules(None, frozenset(frozenset((link, name)) for link in self.control.hand_links(arm)))
 
     @staticmethod
     def _drives_gripper(profile: TrajectoryProfile, arm: ArmSpec) -> bool:
