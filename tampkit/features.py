@@ -16,6 +16,8 @@ is all a gradient-based optimiser needs for the chain rule.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 import numpy.typing as npt
 
@@ -87,16 +89,19 @@ def object_pair_features(a: WorldObject, pose_a: Pose, b: WorldObject, pose_b: P
     return row
 
 
-def object_features(obj: WorldObject, pose: Pose) -> FloatArray:
-    """The 10-D vector of one object, shape (10,)."""
-    features = unary_features(np.array(obj.size), np.array(pose.position), np.array(pose.orientation))
-    row: FloatArray = features[0]
-    return row
-
-
-def atom_features(objects: dict[str, WorldObject], state: GeometricState, args: tuple[str, ...]) -> FloatArray:
-    """The feature vector of a predicate applied to ``args`` in ``state``."""
+def atom_features(
+    objects: Mapping[str, WorldObject],
+    state: GeometricState,
+    args: tuple[str, ...],
+    positions: Mapping[str, FloatArray] | None = None,
+) -> FloatArray:
+    """The feature rows of a predicate applied to ``args`` in ``state``: one row,
+    or, where ``positions`` gives an argument N positions (N, 3) in place of its
+    pose's, N rows."""
+    where = {name: np.array(state[name].position) for name in args} | dict(positions or {})
+    sizes = [np.array(objects[name].size) for name in args]
+    rotations = [np.array(state[name].orientation) for name in args]
     if len(args) == 1:
-        return object_features(objects[args[0]], state[args[0]])
+        return unary_features(sizes[0], where[args[0]], rotations[0])
     a, b = args
-    return object_pair_features(objects[a], state[a], objects[b], state[b])
+    return pair_features(sizes[0], where[a], rotations[0], sizes[1], where[b], rotations[1])

@@ -15,7 +15,7 @@ import numpy as np
 import numpy.typing as npt
 
 from tampkit.components import PredicateModel
-from tampkit.features import atom_features, pair_features, unary_features
+from tampkit.features import atom_features
 from tampkit.model import Atom, GeometricState, Literal, Scene, SymbolicState
 
 
@@ -45,7 +45,7 @@ def _log_probabilities(
         by_predicate.setdefault(atom.predicate, []).append(atom)
     result: dict[Atom, tuple[float, float]] = {}
     for predicate, group in by_predicate.items():
-        features = np.stack([atom_features(objects, state, a.args) for a in group])
+        features = np.concatenate([atom_features(objects, state, a.args) for a in group])
         evaluation = model.evaluate(predicate, features)
         for atom, log_p, log_not_p in zip(group, evaluation.log_p, evaluation.log_not_p, strict=True):
             result[atom] = (float(log_p), float(log_not_p))
@@ -102,21 +102,8 @@ def log_probability_at(
         if not len(live):
             break
         args = literal.atom.args
-        where = {name: points[live] if name == moving else np.array(state[name].position) for name in args}
-        if len(args) == 1:
-            features = unary_features(
-                np.array(objects[args[0]].size), where[args[0]], np.array(state[args[0]].orientation)
-            )
-        else:
-            a, b = args
-            features = pair_features(
-                np.array(objects[a].size),
-                where[a],
-                np.array(state[a].orientation),
-                np.array(objects[b].size),
-                where[b],
-                np.array(state[b].orientation),
-            )
+        moved = {moving: points[live]} if moving in args else {}
+        features = atom_features(objects, state, args, moved)
         if len(features) != len(live):
             features = np.repeat(features, len(live), axis=0)
         evaluation = model.evaluate(literal.atom.predicate, features)
