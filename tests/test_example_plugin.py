@@ -6,12 +6,14 @@ import sys
 import tomllib
 from pathlib import Path
 
-import fake_plugin
 import pytest
-from fake_plugin import FAKE_CONF, FAKE_OVERRIDES
+from omegaconf import OmegaConf
 
 from tampkit import testing
-from tampkit.components import ComponentKind
+from tampkit.assembly import build_component
+from tampkit.components import ComponentContext, ComponentKind
+from tampkit.mapping import classify
+from tampkit.model import Atom
 from tampkit.results import RunStatus
 
 EXAMPLE = Path(__file__).parents[1] / "docs" / "example-plugin"
@@ -37,19 +39,18 @@ def test_example_declares_its_entry_point_like_a_third_party_distribution():
 def test_example_optimiser_is_selected_by_config_and_places_the_cups(sampling_plugin, tmp_path):
     host = testing.plugin_host({"sampling": sampling_plugin})
     assert host.registry.get(ComponentKind.GEOMETRY_OPTIMISER, "sampling").plugin == "sampling"
+    overrides = ["+robot=kuka", "+scene=tray_a", "scene.cups=2", "hydra.searchpath=[pkg://tampkit_sampling.conf]"]
     result = testing.run(
-        [
-            *(o for o in FAKE_OVERRIDES if not o.startswith("hydra.searchpath")),
-            f"hydra.searchpath=[file://{FAKE_CONF},pkg://tampkit_sampling.conf]",
-            "optimiser=sampling",
-            "optimiser.params.samples=50",
-        ],
-        plugins={"fake": fake_plugin, "sampling": sampling_plugin},
+        [*overrides, "optimiser=sampling", "motion=none", "simulator=none", "output.pictures=false"],
+        plugins={"sampling": sampling_plugin},
         output_dir=tmp_path,
     )
     assert result.status is RunStatus.SOLVED, result.summary()
     assert result.components["optimiser"] == "sampling"
-    final = result.geometric_plan.steps[-1].state
-    tray = final["tray"].position
-    for cup in ("cup1", "cup2"):
-        assert abs(final[cup].position[0] - tray[0]) <= 0.2 and abs(final[cup].position[1] - tray[1]) <= 0.15
+    scene, final = testing.scene(overrides), result.geometric_plan.steps[-1].state
+    params = OmegaConf.to_container(testing.compose(overrides).predicates.params, resolve=True)
+    context = ComponentContext({}, scene, None, 0)
+    model = build_component(host.registry, ComponentKind.PREDICATE_MODEL, "kde", params, context)
+    seen = classify(model, scene, final)  # the real classifiers judge the sampled placements
+    assert {Atom.parse("(above cup1 tray)"), Atom.parse("(above cup2 tray)")} <= seen.atoms
+    assert not {Atom.parse("(touching cup1 table)"), Atom.parse("(touching cup2 table)")} & seen.atoms
