@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 import sysconfig
 from pathlib import Path
 
 import pytest
-from fake_plugin import FAKE_OVERRIDES
 
 ROOT = Path(__file__).parents[1]
 
@@ -50,12 +48,12 @@ def test_wheel_installed_into_a_fresh_venv_works_from_any_directory(tmp_path):
     assert listing.returncode == 0, listing.stderr
     assert "progress (tampkit)" in listing.stdout
 
-    env = dict(os.environ, TAMPKIT_PLUGIN_MODULES="fake_plugin", PYTHONPATH=str(ROOT / "tests"))
-    solved = run(
-        [str(venv / "bin" / "tampkit"), *FAKE_OVERRIDES, f"hydra.run.dir={elsewhere / 'out'}"], cwd=elsewhere, env=env
-    )
+    # the whole pipeline of built-in plugins, on the wheel's datasets, domain, scenes and robot
+    scene = ["+robot=kuka", "+scene=tray_a", "scene.cups=1", "output.pictures=false", "output.animation=false"]
+    solved = run([str(venv / "bin" / "tampkit"), *scene, f"hydra.run.dir={elsewhere / 'out'}"], cwd=elsewhere)
     assert solved.returncode == 0, solved.stderr
-    assert json.loads((elsewhere / "out" / "result.json").read_text())["status"] == "solved"
+    result = json.loads((elsewhere / "out" / "result.json").read_text())
+    assert result["status"] == "solved" and result["components"]["simulator"] == "sapien"
 
 
 def test_every_plugin_package_is_in_the_wheel():
