@@ -117,7 +117,23 @@ def test_missing_component_is_named_rather_than_pretended(tmp_path):
 def test_plugins_listing():
     run = subprocess.run([*TAMPKIT, "--plugins"], capture_output=True, text=True, timeout=60)
     assert run.returncode == 0
-    assert "progress" in run.stdout
+    listed: dict[str, list[str]] = {}
+    for line in run.stdout.splitlines():
+        if not line.startswith(" "):
+            entries = listed[line.split()[0]] = []
+        else:
+            entries.append(line.strip().split(":")[0])
+    built_in = {
+        "bfgs": ["optimiser=bfgs"],
+        "fast_downward": ["planner=fast_downward"],
+        "kde": ["predicates=kde"],
+        "ompl": ["motion=ompl"],
+        "progress": ["(observer hooks only)"],
+        "report": ["(observer hooks only)"],
+        "sapien": ["simulator=sapien"],
+        "symk": ["planner=symk"],
+    }
+    assert {name: listed.get(name) for name in built_in} == built_in  # others may be installed too
 
 
 def test_solved_run_exits_zero_and_writes_result_json(tmp_path):
