@@ -111,4 +111,5 @@ def test_an_unwritable_cache_only_costs_the_parse(tmp_path: Path, monkeypatch: p
     blocker.write_text("in the way of the cache directory")
     monkeypatch.setenv(CACHE_VARIABLE, str(blocker))
     monkeypatch.setattr(robot_model, "_MODELS", {})
-    assert load_robot_model(KUKA).root == _load_fresh(KUKA).root
+    assert _same(load_robot_model(KUKA), _load_fresh(KUKA))
+    assert blocker.read_text() == "in the way of the cache directory"
