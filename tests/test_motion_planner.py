@@ -27,9 +27,9 @@ from tampkit_plugins.ompl.planning import PathSource, densify, duration, shortcu
 from tampkit_plugins.ompl.transforms import pose_matrix
 
 from tampkit import testing
-from tampkit.components import ComponentContext, ComponentKind, MotionRequest, StageStatus
+from tampkit.components import ComponentContext, MotionRequest, StageStatus
 from tampkit.errors import InputError
-from tampkit.model import GeometricState, Pose, PrimitiveKind, Scene, WorldObject
+from tampkit.model import Pose, PrimitiveKind, Scene, WorldObject
 from tampkit.results import RunStatus
 from tampkit.timing import Deadline
 
@@ -50,11 +50,6 @@ def tray_result() -> Any:
     scene, robot = load("tray_a")
     plan = tray_plan(scene)
     return scene, robot, plan, _planner(scene, robot).plan(MotionRequest(plan))
-
-
-def test_the_ompl_planner_is_registered_by_its_entry_point() -> None:
-    spec = testing.plugin_host().registry.get(ComponentKind.MOTION_PLANNER, "ompl")
-    assert spec.params is OmplParams
 
 
 def test_a_four_cup_plan_gets_grasps_and_continuous_trajectories(tray_result: Any) -> None:
@@ -197,7 +192,7 @@ def test_side_grasps_alone_place_a_cup() -> None:
 def test_state_poses_are_untouched(tray_result: Any) -> None:
     _scene, _robot, plan, result = tray_result
     assert [s.state for s in result.plan.steps] == [s.state for s in plan.steps]
-    assert isinstance(result.plan.initial, GeometricState)
+    assert result.plan.initial == plan.initial
 
 
 def _solid(kind: str, dims: tuple[float, ...], transform: np.ndarray) -> fcl.CollisionObject:

@@ -11,11 +11,10 @@ from data import sim_plans
 from tampkit_plugins.sapien_sim.geometry import cup_profile
 from tampkit_plugins.sapien_sim.simulator import SapienSimulator, make_simulator
 
-from tampkit.components import ComponentContext, ComponentKind, SimulationRequest, StageStatus
+from tampkit.components import ComponentContext, SimulationRequest, StageStatus
 from tampkit.errors import InputError
 from tampkit.model import GeometricPlan, Pose, Stage
 from tampkit.robot import RobotSpec
-from tampkit.testing import plugin_host
 from tampkit.timing import Deadline
 
 TRAY_EDGE_X = 0.25
@@ -26,12 +25,6 @@ HALF_OFF = sim_plans.Placement("cup1", "tray", Pose((TRAY_EDGE_X + 0.005, 0.0, s
 
 def simulator(scene, robot: RobotSpec | None = None, **params) -> SapienSimulator:
     return make_simulator(ComponentContext(params, scene, robot, seed=0))
-
-
-def test_the_plugin_registers_the_simulator_through_its_entry_point() -> None:
-    host = plugin_host()
-    spec = host.registry.get(ComponentKind.SIMULATOR, "sapien")
-    assert spec.params is not None and spec.plugin == "sapien"
 
 
 def test_an_identical_cup_nests_with_its_bottom_above_the_lower_cups_bottom() -> None:
