@@ -39,6 +39,16 @@ def test_table2_reaches_the_papers_probabilities_and_draws_figure_5(tmp_path: Pa
         assert (tmp_path / f"figure5_{label}.png").stat().st_size > 0
 
 
+def test_heatmaps_of_figure_3_peak_where_their_conjunctions_can_hold(tmp_path: Path) -> None:
+    _run("heatmap", tmp_path)
+    maps = json.loads((tmp_path / "heatmap.json").read_text())["maps"]
+    assert set(maps) == {"b", "c", "d"}
+    assert all(entry["max"] >= 0.8 for entry in maps.values())  # somewhere each conjunction holds
+    assert maps["c"]["max"] <= maps["b"]["max"]  # (c) is (b) and more: a product of more factors
+    for entry in maps.values():
+        assert (tmp_path / entry["file"]).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
 def test_table1_classifies_every_atom_correctly(tmp_path: Path) -> None:
     _run("table1", tmp_path)
     states = json.loads((tmp_path / "table1.json").read_text())["states"]
