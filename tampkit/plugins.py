@@ -75,7 +75,10 @@ def _register(manager: pluggy.PluginManager, plugin: object, name: str, origin: 
         raise PluginLoadError(f"{origin}: plugin {name!r} is loaded already, as {manager.get_name(plugin)!r}")
     if manager.has_plugin(name):
         raise PluginLoadError(f"{origin}: another plugin is loaded as {name!r}")
-    manager.register(plugin, name=name)
+    try:
+        manager.register(plugin, name=name)
+    except pluggy.PluginValidationError as error:  # a hook implemented with arguments its spec lacks
+        raise PluginLoadError(f"{origin}: plugin {name!r}: {error}") from None
 
 
 class PluginHost:

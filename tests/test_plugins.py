@@ -73,6 +73,16 @@ def test_a_plugin_name_given_twice_is_a_load_error():
         PluginHost.load(extra_plugins=[("kde", fake_plugin)])
 
 
+def test_a_hook_taking_an_argument_its_spec_lacks_is_a_load_error_naming_the_plugin():
+    class Wrong:
+        @hookimpl
+        def tampkit_on_backtrack(self, backtrack):  # the spec's argument is "event"
+            pass
+
+    with pytest.raises(PluginLoadError, match="plugin 'wrong'.*backtrack"):
+        PluginHost.load(extra_plugins=[("wrong", Wrong())])
+
+
 def test_a_registration_hook_may_take_no_registry():
     called = []
 

@@ -23,6 +23,7 @@ _NEXT_STAGE = {
     "symbolic": "generating geometry",
     "geometry": "planning motions",
     "motion": "simulating",
+    "simulation": "the plan passed the physics check",
 }
 
 
@@ -61,7 +62,7 @@ class ProgressDisplay:
         if report.failure is not None:
             self._show(f"{report.stage.value} failed ({report.failure.reason}) after {report.seconds:.2f} s")
         else:
-            self._show(_NEXT_STAGE.get(report.stage.value, "checking the simulated states"))
+            self._show(_NEXT_STAGE[report.stage.value])
 
     @hookimpl
     def tampkit_on_backtrack(self, event: BacktrackEvent) -> None:
