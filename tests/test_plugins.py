@@ -79,7 +79,7 @@ def test_a_hook_taking_an_argument_its_spec_lacks_is_a_load_error_naming_the_plu
         def tampkit_on_backtrack(self, backtrack):  # the spec's argument is "event"
             pass
 
-    with pytest.raises(PluginLoadError, match="plugin 'wrong'.*backtrack"):
+    with pytest.raises(PluginLoadError, match=r"plugin 'wrong'.*backtrack"):
         PluginHost.load(extra_plugins=[("wrong", Wrong())])
 
 
