@@ -210,6 +210,7 @@ class ArmControl:
         }
         self._stops: dict[str, float] = {}
         self._attachment: physx.PhysxDriveComponent | None = None
+        self._hands: dict[str, frozenset[str]] = {}  # by arm, found when first asked (an idle arm may be welded)
 
     def reset(self, positions: Mapping[str, float]) -> None:
         """Put every joint where :func:`rest_positions` puts it, at rest."""
@@ -228,14 +229,20 @@ class ArmControl:
     def hand_links(self, arm: ArmSpec) -> frozenset[str]:
         """The contact names of the arm's hand: the link its last joint moves and every
         link below it (fingers, tool frames, whatever the URDF fixes to them)."""
-        joint = self.articulation.find_joint_by_name(arm.joints[-1])
-        hand = {joint.child_link.name}
-        below = dict(self.robot.parents)
-        while True:
-            found = {link for link, parent in below.items() if parent in hand} - hand
-            if not found:
-                return frozenset(f"{self.spec.name}/{link}" for link in hand)
-            hand |= found
+        if arm.name not in self._hands:
+            self._hands[arm.name] = self._hand_of(arm)
+        return self._hands[arm.name]
+
+    def _hand_of(self, arm: ArmSpec) -> frozenset[str]:
+        children: dict[str, list[str]] = {}
+        for link, parent in self.robot.parents.items():
+            children.setdefault(parent, []).append(link)
+        hand, below = [], [self.articulation.find_joint_by_name(arm.joints[-1]).child_link.name]
+        while below:
+            link = below.pop()
+            hand.append(link)
+            below += children.get(link, [])
+        return frozenset(f"{self.spec.name}/{link}" for link in hand)
 
     def arm_for(self, names: tuple[str, ...]) -> ArmSpec | None:
         """The arm whose joints a trajectory over ``names`` moves (all of them), if any."""
