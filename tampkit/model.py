@@ -32,11 +32,12 @@ Quaternion = tuple[float, float, float, float]
 IDENTITY_ROTATION: Quaternion = (1.0, 0.0, 0.0, 0.0)
 
 
-def _frozen_mapping(items: Mapping[str, Any]) -> Mapping[str, Any]:
+def frozen_mapping(items: Mapping[str, Any]) -> Mapping[str, Any]:
+    """A read-only copy of ``items``, for a frozen dataclass's mapping field."""
     return MappingProxyType(dict(items))
 
 
-def _reduce_with_dicts(instance: Any) -> tuple[Any, tuple[Any, ...]]:
+def reduce_with_dicts(instance: Any) -> tuple[Any, tuple[Any, ...]]:
     """How pickle rebuilds a frozen dataclass that holds read-only mappings
     (which pickle cannot store): its class called with its fields' values,
     the mappings as dicts."""
@@ -120,9 +121,9 @@ class GeometricState:
     poses: Mapping[str, Pose]
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "poses", _frozen_mapping(self.poses))
+        object.__setattr__(self, "poses", frozen_mapping(self.poses))
 
-    __reduce__ = _reduce_with_dicts
+    __reduce__ = reduce_with_dicts
 
     def __getitem__(self, name: str) -> Pose:
         return self.poses[name]
@@ -384,9 +385,9 @@ class Failure:
     details: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "details", _frozen_mapping(self.details))
+        object.__setattr__(self, "details", frozen_mapping(self.details))
 
-    __reduce__ = _reduce_with_dicts
+    __reduce__ = reduce_with_dicts
 
     @property
     def bad_input(self) -> bool:

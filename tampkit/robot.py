@@ -6,7 +6,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from tampkit.model import Pose, _frozen_mapping, _reduce_with_dicts
+from tampkit.model import Pose, frozen_mapping, reduce_with_dicts
 
 
 @dataclass(frozen=True)
@@ -56,9 +56,9 @@ class RobotSpec:
         moved = sorted(set(self.posture) & {j for a in self.arms for j in (*a.joints, *a.gripper_joints)})
         if moved:
             raise ValueError(f"robot {self.name!r}: posture names {moved}, which an arm moves")
-        object.__setattr__(self, "posture", _frozen_mapping({k: float(v) for k, v in self.posture.items()}))
+        object.__setattr__(self, "posture", frozen_mapping({k: float(v) for k, v in self.posture.items()}))
 
-    __reduce__ = _reduce_with_dicts
+    __reduce__ = reduce_with_dicts
 
     def arm(self, name: str) -> ArmSpec:
         """The arm called ``name``; raises ``KeyError`` if the robot has none."""
